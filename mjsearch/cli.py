@@ -217,12 +217,13 @@ def _run(args: argparse.Namespace) -> int:
     from mjsearch.perception.camera import CameraConfig
     from mjsearch.sim.episode import EpisodeOptions
     from mjsearch.sim.full_run import Outputs, run_full
+    from mjsearch.sim.sensing import SensingError
 
     check_gl()
     try:
         width, height = args.camera_size
         camera = CameraConfig(width=width, height=height, rate_hz=args.camera_hz)
-        options = EpisodeOptions(camera=camera, obstacles=args.obstacles)
+        options = EpisodeOptions(camera=camera, obstacles=args.obstacles, sidecar=args.sidecar)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     outputs = Outputs(
@@ -233,7 +234,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     try:
         result = run_full(config, options, outputs, out)
-    except ValueError as exc:  # e.g. too many targets or obstacles for the world
+    except (ValueError, SensingError) as exc:  # e.g. too many targets for the world
         raise UserError(str(exc)) from None
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
@@ -358,6 +359,13 @@ def build_parser() -> argparse.ArgumentParser:
         action=argparse.BooleanOptionalAction,
         default=True,
         help="write run.mcap (default on; --no-record to skip)",
+    )
+    full.add_argument(
+        "--sidecar",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="render, detect and record in a second process beside the physics "
+        "(default on; --no-sidecar: all in one process, same result)",
     )
     run.set_defaults(func=_run)
 

@@ -63,6 +63,9 @@ class GridMap:
         blocked = dist <= self.inflation_radius
         blocked.setflags(write=False)
         object.__setattr__(self, "blocked", blocked)
+        free = ~blocked
+        free.setflags(write=False)
+        object.__setattr__(self, "_free", free)
 
     # -- shape ---------------------------------------------------------------
     @property
@@ -72,8 +75,8 @@ class GridMap:
 
     @property
     def free(self) -> np.ndarray:
-        """C-space free cells (bool ``(rows, cols)``), what planners plan on."""
-        return ~self.blocked
+        """C-space free cells (bool ``(rows, cols)``, read-only), what planners plan on."""
+        return self._free
 
     @property
     def extent(self) -> Box:
@@ -106,6 +109,18 @@ class GridMap:
         if np.ndim(x) == 0:
             return float(x), float(y)
         return x, y
+
+    def lookup(self, mask: np.ndarray, x: np.ndarray, y: np.ndarray, outside: bool) -> np.ndarray:
+        """``mask`` (a ``(rows, cols)`` array over this grid) at world points ``x``,
+        ``y`` (m, 1-D), ``outside`` where a point lies off the map."""
+        row, col = self.world_to_cell(np.atleast_1d(x), np.atleast_1d(y))
+        row, col = row.astype(np.intp, copy=False), col.astype(np.intp, copy=False)
+        rows, cols = self.shape
+        # Negative indices wrap to huge unsigned ones: one comparison per axis.
+        inside = (row.view(np.uintp) < rows) & (col.view(np.uintp) < cols)
+        out = np.full(row.shape, outside, dtype=mask.dtype)
+        out[inside] = mask[row[inside], col[inside]]
+        return out
 
     def contains(self, row: int, col: int) -> bool:
         """Whether ``(row, col)`` lies on the map."""

@@ -265,6 +265,7 @@ class Navigator:
         self._route = np.zeros((0, 2))
         self._unmapped_laser = np.zeros((0, 2))
         self._unmapped_sonar = np.zeros((0, 2))
+        self._unmapped: np.ndarray | None = None  # both stacked, made when first needed
         self._mapped = np.zeros((0, 2))
         self._mapped_sonar = np.zeros((0, 2))
         self._last_t: float | None = None
@@ -584,12 +585,7 @@ class Navigator:
     def _classify(self, pts: np.ndarray) -> np.ndarray:
         """Per world point (n, 2): is it on the map (near a mapped or marked obstacle,
         or off the grid)?"""
-        grid = self.prior
-        rows, cols = grid.world_to_cell(pts[:, 0], pts[:, 1])
-        inside = (rows >= 0) & (cols >= 0) & (rows < grid.shape[0]) & (cols < grid.shape[1])
-        known = np.ones(len(pts), dtype=bool)
-        known[inside] = self._known[rows[inside], cols[inside]]
-        return known
+        return self.prior.lookup(self._known, pts[:, 0], pts[:, 1], outside=True)
 
     def _on_laser(self, pose: Pose):
         """Classify the new scan's hits; mark the new ones; return the xy of a new mark
@@ -603,6 +599,7 @@ class Navigator:
         self._mapped = pts[known & (r2 < self._map_reach**2)]
         unknown = ~known
         self._unmapped_laser = pts[unknown & (r2 < self._window**2)]
+        self._unmapped = None
         if not unknown.any():
             return None
         fresh = unknown & (scan.ranges[scan.hit] <= cfg.mark_range_m) & ~self._near_peers(pts)
@@ -629,6 +626,7 @@ class Navigator:
         pts = scan.points[scan.hit]
         known = self._classify(pts)
         self._unmapped_sonar = _nearby(pts[~known], pose, self._window)
+        self._unmapped = None
         self._mapped_sonar = _nearby(pts[known], pose, self._map_reach)
 
     def _near_peers(self, pts: np.ndarray) -> np.ndarray:
@@ -654,9 +652,15 @@ class Navigator:
         return (float(marks[k, 0]), float(marks[k, 1]))
 
     # -- avoidance ---------------------------------------------------------------------------
+    def _unmapped_returns(self) -> np.ndarray:
+        """The latest laser and sonar returns off the map near the robot, ``(n, 2)``."""
+        if self._unmapped is None:
+            self._unmapped = np.vstack([self._unmapped_laser, self._unmapped_sonar])
+        return self._unmapped
+
     def _steer(self, pose: Pose):
         """The avoidance filter for this tick, over the latest returns near the robot."""
-        unmapped = np.vstack([self._unmapped_laser, self._unmapped_sonar])
+        unmapped = self._unmapped_returns()
         if len(unmapped) == 0 and len(self._mapped) == 0:
             return None
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
@@ -676,8 +680,7 @@ class Navigator:
         still until it has moved; with a mapped one that close (after an avoidance
         detour, or a corner cut), first creep straight away from it."""
         here = np.array([pose.x, pose.y])
-        unmapped = np.vstack([self._unmapped_laser, self._unmapped_sonar])
-        if not self.avoidance.can_turn(unmapped - here):
+        if not self.avoidance.can_turn(self._unmapped_returns() - here):
             return self.follower.limit(0.0, 0.0, dt)
         mapped = np.vstack([self._mapped, self._mapped_sonar, self._walls_near(here)])
         if self.avoidance.can_turn(mapped - here):
@@ -726,7 +729,7 @@ class Navigator:
             return
         self._next_check = t + cfg.local_replan_s
         here = np.array([pose.x, pose.y])
-        near = [p for p in self.peers if np.hypot(*(p.position - here)) < cfg.interact_m]
+        near = [p for p in self.peers if math.hypot(*(p.position - here).tolist()) < cfg.interact_m]
         if not near:
             if self.yielding:
                 self._resume(t, pose, events)
@@ -782,12 +785,7 @@ class Navigator:
         cfg, grid = self.config, self.grid
         if len(pts) == 0:
             return np.zeros(0, dtype=bool)
-        rows, cols = grid.world_to_cell(pts[:, 0], pts[:, 1])
-        rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
-        h, w = grid.shape
-        inside = (rows >= 0) & (cols >= 0) & (rows < h) & (cols < w)
-        ok = np.zeros(len(pts), dtype=bool)
-        ok[inside] = grid.free[rows[inside], cols[inside]]
+        ok = grid.lookup(grid.free, pts[:, 0], pts[:, 1], outside=False)
         inflation = grid.inflation_radius
         for centre in discs:
             d = pts - centre

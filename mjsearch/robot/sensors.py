@@ -166,7 +166,7 @@ class RangeSensors:
         self._one_geom = np.empty(1, dtype=np.int32)
         self._geomid = np.empty(laser.beams, dtype=np.int32)
         self._dist = np.empty(laser.beams)
-        self._vec = np.empty(3 * laser.beams)
+        self._dirs = np.empty((laser.beams, 3))
         self._next_laser = -math.inf
         self._next_sonar = -math.inf
         self._sonar_phase = 0.5 / sonar.rate_hz  # the ring fires between laser scans
@@ -216,25 +216,25 @@ class RangeSensors:
     def sample_laser(self, data: mujoco.MjData) -> Scan:
         """Cast the laser fan now (positions from ``data``'s last kinematics)."""
         cfg = self.laser_config
-        origin, dirs = self.laser_rays(data)
-        n = len(dirs)
-        vec, dist, geomid = self._vec, self._dist, self._geomid
-        vec[:] = dirs.ravel()
+        self._check_kinematics(data)
+        rot = data.site_xmat[self.laser_site]
+        origin = data.site_xpos[self.laser_site].copy()
+        dirs = np.matmul(self._laser_dirs, rot.reshape(3, 3).T, out=self._dirs)
+        dist, geomid = self._dist, self._geomid
         mujoco.mj_multiRay(
             self.model,
             data,
             origin,
-            vec,
+            dirs.reshape(-1),
             self.geomgroup,
             1,
             self.body,
             geomid,
             dist,
             None,
-            n,
+            len(dirs),
             cfg.range_m,
         )
-        rot = data.site_xmat[self.laser_site]
         bearings = self._laser_fan + math.atan2(rot[3], rot[0])
         return self._scan(data.time, origin, dirs, bearings, dist, geomid, cfg.range_m)
 
@@ -257,7 +257,7 @@ class RangeSensors:
         return self._scan(data.time, origins, dirs, bearings, dist, geomid, cfg.range_m)
 
     def _check_kinematics(self, data: mujoco.MjData) -> None:
-        if not data.xmat[self.body].any():
+        if data.xmat[self.body, 0] == 0.0 and not data.xmat[self.body].any():
             raise ValueError(
                 "RangeSensors: the robot's frame is not computed yet (data.xmat is zero); "
                 "call mujoco.mj_forward(model, data) or step once before sampling"
@@ -265,15 +265,25 @@ class RangeSensors:
 
     def _scan(self, time, origins, dirs, bearings, dist, geomid, max_range) -> Scan:
         """A :class:`Scan` from raw ray results (misses and floor hits → no hit)."""
-        hit = (geomid >= 0) & (dist >= 0) & (dist <= max_range) & (geomid != self.floor)
+        n = len(dirs)
+        hit = geomid >= 0
+        hit &= dist >= 0
+        hit &= dist <= max_range
+        if self.floor >= 0:
+            hit &= geomid != self.floor
         ranges = np.where(hit, dist, max_range)
-        origins = np.broadcast_to(np.asarray(origins)[..., :2], (len(dirs), 2))
-        points = origins + ranges[:, None] * dirs[:, :2]
+        start = np.empty((n, 2))
+        start[:] = origins[..., :2]  # one origin for all beams, or one per beam
+        points = dirs[:, :2] * ranges[:, None]
+        points += start
         points[~hit] = np.nan
+        bearings = bearings + math.pi
+        np.mod(bearings, 2.0 * math.pi, out=bearings)
+        bearings -= math.pi
         return Scan(
             time=float(time),
-            origins=origins.copy(),
-            bearings=np.mod(bearings + math.pi, 2.0 * math.pi) - math.pi,
+            origins=start,
+            bearings=bearings,
             ranges=ranges,
             hit=hit,
             points=points,

@@ -9,6 +9,13 @@ become navigation tasks. A target counts as found only when a robot's camera
 detector confirms it: the simulator's ground truth is used to build the world,
 for the result's bookkeeping (which target a confirmed colour was) and for the
 recording, never to decide what a robot saw.
+
+Perception latency: the frames taken at one camera tick reach the robots'
+confirmers at the next (one camera period later, 0.2 s at 5 Hz), as with a real
+camera pipeline. That gives the renderer a whole period to work beside the
+physics and navigation: in a second process by default (the sidecar,
+``sim/sensing.py``, which also holds the recorder), or in this one
+(``EpisodeOptions(sidecar=False)``); both give the same run.
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from mjsearch.perception.camera import Camera, CameraConfig, RendererPool, Shot
+from mjsearch.perception.camera import CameraConfig, RendererPool
 from mjsearch.perception.confirm import Confirmer
 from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import distance_field
@@ -38,6 +45,7 @@ from mjsearch.sim.search_world import (
     palette_for,
     prepare,
 )
+from mjsearch.sim.sensing import InlineSensing, SidecarSensing
 from mjsearch.sim.targets import Target, sample_targets
 from mjsearch.world.attach import attach_robot, robot_prefix
 from mjsearch.world.palette import TARGET_COLORS
@@ -56,6 +64,9 @@ class EpisodeOptions:
     camera: CameraConfig = field(default_factory=CameraConfig)
     obstacles: int = 0
     control_hz: float = CONTROL_HZ
+    sidecar: bool = True
+    """Render, detect and record in a second process beside the physics
+    (``sim/sensing.py``); False does it all in this process. Same results either way."""
 
 
 @dataclass
@@ -72,9 +83,12 @@ class Snapshot:
     """The state handed to observers (recorder, video) after each control tick."""
 
     time: float
-    """Sim time of the tick's start (when its camera frames were taken), s."""
+    """Sim time of the tick's start, s."""
     frames: dict = field(default_factory=dict)
-    """Robot index → ``(Frame, detections)`` taken this tick."""
+    """Robot index → ``(Frame or None, detections)`` whose detections arrived this tick
+    (None: the frame stayed in the sidecar, which records it)."""
+    frame_time: float | None = None
+    """Sim time at which those frames were taken, s."""
 
 
 class Episode:
@@ -141,14 +155,19 @@ class Episode:
         ]
         nav.link(self.navigators)
         self.bases = np.array([n.body for n in self.navigators])  # each robot's base_link
-        self._own_pool = pool is None
-        self.pool = RendererPool(max(4, config.robots)) if pool is None else pool
-        if self.pool.max_renderers < config.robots:
-            raise ValueError(
-                f"Episode: the renderer pool keeps {self.pool.max_renderers} renderers, "
-                f"{config.robots} robots need one each; pass RendererPool({config.robots})"
-            )
-        self.camera = Camera(self.model, options.camera, pool=self.pool)
+        self._own_pool = pool is None and not options.sidecar
+        self.pool = pool
+        if options.sidecar:
+            self.sensing = SidecarSensing(self.model, options.camera, slots=config.robots)
+        else:
+            if pool is None:
+                self.pool = RendererPool(max(4, config.robots))
+            if self.pool.max_renderers < config.robots:
+                raise ValueError(
+                    f"Episode: the renderer pool keeps {self.pool.max_renderers} renderers, "
+                    f"{config.robots} robots need one each; pass RendererPool({config.robots})"
+                )
+            self.sensing = InlineSensing(self.model, options.camera, self.pool)
         self.camera_names = [robot_prefix(k) + CAMERA for k in range(config.robots)]
         self.confirmers = [Confirmer() for _ in range(config.robots)]
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
@@ -167,12 +186,18 @@ class Episode:
         self.collisions = 0
         self._touching: set[tuple[int, int]] = set()
         self._field_cache: dict = {}
+        grid, plans = self.search.grid, self.search.tables.plans
+        self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
         self._robot_geoms = self._geoms_of_robots()
         self._solid = self._solid_geoms()
+        # Per geom: its robot's index (-1: none), and whether a robot must not touch it.
+        self._robot_of_geom = np.full(self.model.ngeom, -1)
+        self._robot_of_geom[list(self._robot_geoms)] = list(self._robot_geoms.values())
+        self._solid_geom = np.zeros(self.model.ngeom, dtype=bool)
+        self._solid_geom[list(self._solid)] = True
         self.interrupted = False
         self.wall_time_s = 0.0
         self.frames_rendered = 0
-        self._shots: list[tuple[int, Shot]] = []
 
     # ------------------------------------------------------------------ helpers
     def _geoms_of_robots(self) -> dict[int, int]:
@@ -199,11 +224,11 @@ class Episode:
     def travel(self) -> np.ndarray:
         """``t_n^i`` (s) from each robot's position over its own map.
 
-        A robot whose path an unknown obstacle has blocked (it replanned) gets
-        fields over its own map with its marks, recomputed at each new replan;
-        the others use the world's precomputed fields, since marks that never
-        blocked a path do not change the shortest paths' lengths enough to
-        matter for a decision.
+        A robot whose path an unknown obstacle has blocked (it replanned) gets one
+        distance field from its cell over its own map with its marks (moves are
+        symmetric, so it holds the path length to every entry); the others use the
+        world's precomputed fields, since marks that never blocked a path do not
+        change the shortest paths' lengths enough to matter for a decision.
         """
         tables = self.search.tables
         rows = []
@@ -213,20 +238,17 @@ class Episode:
                 rows.append(tables.travel_from(x, y))
                 continue
             grid = navigator.grid
-            key = (k, navigator.replans)  # the map as of the robot's last replan
+            cell = grid.world_to_cell(x, y)
+            key = (k, navigator.replans, cell)  # the map as of the robot's last replan
             if key not in self._field_cache:
                 self._field_cache = {kk: v for kk, v in self._field_cache.items() if kk[0] != k}
-                self._field_cache[key] = np.stack(
-                    [
-                        distance_field(grid.free, grid.world_to_cell(*p.entry), grid.resolution)
-                        if grid.free[grid.world_to_cell(*p.entry)]
-                        else np.full(grid.shape, np.inf)
-                        for p in tables.plans
-                    ]
-                )
-            fields = self._field_cache[key]
-            row, col = grid.world_to_cell(x, y)
-            rows.append(fields[:, row, col] / tables.view.speed_mps)
+                entries = self._entry_cells
+                lengths = np.full(len(entries), np.inf)
+                if grid.contains(*cell) and grid.free[cell]:
+                    field = distance_field(grid.free, cell, grid.resolution)
+                    lengths = field[entries[:, 0], entries[:, 1]]
+                self._field_cache[key] = lengths / tables.view.speed_mps
+            rows.append(self._field_cache[key])
         return np.stack(rows)
 
     def _event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
@@ -281,26 +303,28 @@ class Episode:
                     self.navigators[k].go_to(*self.search.tables.plans[task.region].entry)
 
     def _shoot(self) -> None:
-        """Render every working robot's camera in the state as it is now, each into
-        its own renderer; :meth:`_look` reads them after the next navigator updates,
-        which the rasteriser's work overlaps. The state does not change in between
-        (the updates write only the wheel ctrl), so the frames are the same."""
-        self._shots = [
-            (k, self.camera.shoot(self.data, name, slot=k))
+        """Take every working robot's camera frame in the state as it is now; their
+        detections arrive at the next camera tick (:meth:`_look`)."""
+        views = [
+            (k, name)
             for k, name in enumerate(self.camera_names)
             if self.coordinator.state(k) is not RobotState.FAILED
         ]
+        self.sensing.shoot(self.data, views)
+        self.frames_rendered += len(views)
 
-    def _look(self, snapshot: Snapshot) -> None:
-        """Read and detect the frames :meth:`_shoot` rendered; confirmations → events."""
-        t = float(self.data.time)
-        shots, self._shots = self._shots, []
-        for k, shot in shots:
-            if self.coordinator.state(k) is RobotState.FAILED:
-                continue
-            frame, detections = self.camera.develop(shot)
-            self.frames_rendered += 1
+    def _look(self, snapshot: Snapshot, confirm: bool = True) -> None:
+        """The detections of the frames :meth:`_shoot` took, one camera period ago, into
+        the robots' confirmers; confirmations → events (now)."""
+        taken = self.sensing.collect()
+        if taken is None:
+            return
+        t, seen = taken
+        snapshot.frame_time = t
+        for k, frame, detections in seen:
             snapshot.frames[k] = (frame, detections)
+            if not confirm or self.coordinator.state(k) is RobotState.FAILED:
+                continue
             fresh = [d for d in detections if d.target not in self.found_colors]
             for found in self.confirmers[k].update(fresh, t):
                 self._confirm(k, found, t)
@@ -317,17 +341,20 @@ class Episode:
         self._event(EventKind.TARGET_FOUND, k, target=target.index, region=region)
 
     def _contacts(self) -> None:
-        now = set()
-        for i in range(self.data.ncon):
-            c = self.data.contact[i]
-            a, b = int(c.geom1), int(c.geom2)
-            ra, rb = self._robot_geoms.get(a), self._robot_geoms.get(b)
-            if ra is None and rb is None:
-                continue
-            if (ra is not None and rb is not None and ra != rb) or (
-                a in self._solid or b in self._solid
-            ):
-                now.add((min(a, b), max(a, b)))
+        """Count new touches: robot with robot, or robot with anything solid."""
+        n = self.data.ncon
+        if n == 0:
+            self._touching = set()
+            return
+        contact = self.data.contact
+        a, b = contact.geom1[:n], contact.geom2[:n]
+        ra, rb = self._robot_of_geom[a], self._robot_of_geom[b]
+        robots = (ra >= 0) | (rb >= 0)
+        bad = robots & (
+            ((ra >= 0) & (rb >= 0) & (ra != rb)) | self._solid_geom[a] | self._solid_geom[b]
+        )
+        pairs = np.sort(np.stack([a[bad], b[bad]], axis=1), axis=1)
+        now = set(map(tuple, pairs.tolist()))
         self.collisions += len(now - self._touching)
         self._touching = now
 
@@ -364,16 +391,15 @@ class Episode:
                         break
             if self.coordinator.done:
                 break
-            if self._shots:
+            mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+            self._contacts()
+            if float(self.data.time) + 1e-9 >= next_camera:
+                next_camera += camera_period
                 self._look(snapshot)
                 if self.coordinator.done:
                     for observe in observers:
                         observe(snapshot)
                     break
-            mujoco.mj_step(self.model, self.data, nstep=self.substeps)
-            self._contacts()
-            if float(self.data.time) + 1e-9 >= next_camera:
-                next_camera += camera_period
                 self._shoot()
             xy = self.data.xpos[self.bases, :2]
             self.distance_m += np.linalg.norm(xy - last_xy, axis=1)
@@ -384,11 +410,19 @@ class Episode:
                 progress(
                     float(self.data.time), len(self.found_colors), len(self.coordinator.coverage)
                 )
+        # The last frames taken: recorded, too late to count.
+        final = Snapshot(time=float(self.data.time))
+        self._look(final, confirm=False)
+        if final.frames:
+            for observe in observers:
+                observe(final)
         self.wall_time_s = time.perf_counter() - start
         return self.coordinator.result()
 
     def close(self) -> None:
-        """Free the renderer if this episode made it (idempotent)."""
+        """Stop the sensing (closing a recorder left open in the sidecar) and free the
+        renderers if this episode made them (idempotent)."""
+        self.sensing.close()
         if self._own_pool:
             self.pool.close()
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjsearch.record import CameraSpec, Cuboid, Recorder, TargetMark, VideoConfig, VideoWriter
+from mjsearch.record import CameraSpec, Cuboid, TargetMark, VideoConfig
 from mjsearch.robot.model import BASE_BODY, CAMERA, LASER_SITE
 from mjsearch.sim.episode import Episode, Snapshot
 from mjsearch.world.attach import robot_prefix
@@ -49,14 +49,14 @@ class EpisodeRecording:
             mcap_path = self._scratch = video_path.with_name(f".{video_path.stem}.scratch.mcap")
             self._scratch.unlink(missing_ok=True)
         cam = episode.options.camera
-        self.video = (
-            VideoWriter(
-                video_path,
-                n_robots=episode.config.robots,
-                camera_size=(cam.width, cam.height),
-                config=VideoConfig(speed=speed),
-                strategy=episode.config.strategy.name,
-            )
+        video = (
+            {
+                "path": video_path,
+                "n_robots": episode.config.robots,
+                "camera_size": (cam.width, cam.height),
+                "config": VideoConfig(speed=speed),
+                "strategy": episode.config.strategy.name,
+            }
             if video_path is not None
             else None
         )
@@ -70,23 +70,24 @@ class EpisodeRecording:
         mujoco.mju_mat2Quat(mount_quat, (rot_base.T @ rot_cam).ravel())
         laser = model.site(prefix + LASER_SITE).id
         laser_pos = rot_base.T @ (data.site_xpos[laser] - data.xpos[base])
-        self.rec = Recorder(
-            mcap_path,
-            config=episode.config.to_dict(),
-            n_robots=episode.config.robots,
-            world_xml=episode.spec.to_xml(),
-            seed=episode.config.seed,
-            camera=CameraSpec(
+        recorder = {
+            "path": mcap_path,
+            "config": episode.config.to_dict(),
+            "n_robots": episode.config.robots,
+            "world_xml": episode.spec.to_xml(),
+            "seed": episode.config.seed,
+            "camera": CameraSpec(
                 width=cam.width,
                 height=cam.height,
                 fovy_deg=float(model.cam_fovy[cam_id]),
                 mount_pos=tuple(mount_pos),
                 mount_quat=tuple(mount_quat),
             ),
-            laser_pos=tuple(laser_pos),
-            allow_overwrite=True,
-            video=self.video,
-        )
+            "laser_pos": tuple(laser_pos),
+            "allow_overwrite": True,
+        }
+        # A Recorder here, or (sidecar) a proxy of the one in the sidecar process.
+        self.rec = episode.sensing.open_recorder(recorder, video)
         self._scan_time = [-1.0] * episode.config.robots
         self._paths: list = [None] * episode.config.robots
         self._events_seen = 0
@@ -130,7 +131,8 @@ class EpisodeRecording:
         data = ep.data
         t = float(data.time)
         for k, (frame, detections) in snapshot.frames.items():
-            self.rec.log_camera(snapshot.time, k, frame.rgb, detections)
+            if frame is not None:  # else the sidecar recorded it
+                self.rec.log_camera(snapshot.frame_time, k, frame.rgb, detections)
         self._log_coordinator(snapshot.time)
         self.rec.log_tf(t, data.xpos[ep.bases], data.xquat[ep.bases])
         for k, navigator in enumerate(ep.navigators):

@@ -4,7 +4,9 @@ The raw reference is measured in the same process on the run's own model: the
 time of bare ``mj_step`` for as many steps as the run took, plus a bare
 ``mujoco.Renderer`` render (our render settings, RGB) for as many frames as the
 run's cameras took. The run's wall time over that sum says what everything
-else (control, laser, detection, planning, decisions, recording) costs.
+else (control, laser, detection, planning, decisions, recording) costs. The
+runs use the sidecar (cameras, detection and recorder in a second process, the
+default); one more run without it shows what the sidecar gains.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ CONFIG = RunConfig(world="office_25", sim="full", seed=0)
 
 def _raw_costs(steps: int, frames: int) -> tuple[float, float]:
     """Seconds of bare ``mj_step`` × ``steps`` and bare renders × ``frames``."""
-    with Episode(CONFIG) as episode:
+    with Episode(CONFIG, EpisodeOptions(sidecar=False)) as episode:
         model, data = episode.model, episode.data
         n = min(steps, 20000)
         start = time.perf_counter()
@@ -51,10 +53,14 @@ def run(quick: bool) -> list[dict]:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         runs = {}
-        for label, record in (("recording on", True), ("recording off", False)):
-            out = Path(tmp) / label.replace(" ", "_")
+        for label, record, sidecar in (
+            ("recording on", True, True),
+            ("recording off", False, True),
+            ("recording on, no sidecar", True, False),
+        ):
+            out = Path(tmp) / label.replace(" ", "_").replace(",", "")
             outputs = Outputs(record=record, video=False, progress=False)
-            runs[label] = run_full(CONFIG, EpisodeOptions(), outputs, out)
+            runs[label] = run_full(CONFIG, EpisodeOptions(sidecar=sidecar), outputs, out)
     steps = runs["recording on"]["full"]["physics_steps"]
     frames = runs["recording on"]["full"]["camera_frames"]
     step_s, render_s = _raw_costs(steps, frames)
@@ -67,7 +73,7 @@ def run(quick: bool) -> list[dict]:
                 "name": f"full run office_25 DPE, {label}, video off",
                 "value": result["real_time_factor"],
                 "unit": "x real time",
-                "target": ">= 15" if label == "recording on" else ">= 25",
+                "target": {"recording on": ">= 15", "recording off": ">= 25"}.get(label),
                 "note": f"{sim:.0f} s sim in {wall:.1f} s wall; {result['outcome']}",
             }
         )

@@ -1,0 +1,134 @@
+"""Cameras, detection and recorder in this process or in the sidecar: same frames, same
+run, errors that reach the episode, and a recording that survives the episode's death."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjsearch.perception.camera import Camera, CameraConfig, RendererPool
+from mjsearch.record import readback
+from mjsearch.sim.config import RunConfig
+from mjsearch.sim.episode import Episode, EpisodeOptions
+from mjsearch.sim.full_run import Outputs, run_full
+from mjsearch.sim.result import WALL_CLOCK_FIELDS
+from mjsearch.sim.sensing import SidecarSensing, render_state, set_render_state
+
+SMALL = CameraConfig(width=64, height=48)
+SCENE = """
+<mujoco>
+  <worldbody>
+    <light pos="0 0 3" dir="0 0 -1"/>
+    <geom name="floor" type="plane" size="5 5 0.1" rgba="0.6 0.6 0.6 1"/>
+    <geom type="box" pos="2 0 0.3" size="0.3 0.3 0.3" rgba="0.1 0.2 0.9 1"/>
+    <body name="rover" pos="0 0 0.2">
+      <freejoint/>
+      <geom type="sphere" size="0.1"/>
+      <camera name="eye" pos="0 0 0.2" xyaxes="0 -1 0 0 0 1"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def _recorder_args(path) -> dict:
+    return {"path": path, "config": {"test": True}, "n_robots": 1, "world_xml": SCENE}
+
+
+def test_render_state_reproduces_the_frame():
+    """A frame rendered from the copied render state equals the original's, pixel for
+    pixel, even though the copy's qpos was never set."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    data.qvel[:6] = [0.3, 0.1, 0.0, 0.0, 0.0, 0.8]
+    mujoco.mj_step(model, data, nstep=50)
+    copy = mujoco.MjData(model)
+    set_render_state(copy, render_state(data))
+    with RendererPool(2) as pool:
+        camera = Camera(model, SMALL, pool=pool)
+        original = camera.capture(data, "eye")
+        copied = camera.capture(copy, "eye")
+    assert original.rgb.std() > 0  # not a blank frame
+    np.testing.assert_array_equal(original.rgb, copied.rgb)
+    np.testing.assert_array_equal(original.depth, copied.depth)
+    with pytest.raises(ValueError, match="render state"):
+        set_render_state(copy, render_state(data)[:-8])
+
+
+def test_sidecar_and_inline_give_the_same_run(tmp_path):
+    config = RunConfig(world="office_06", sim="full", seed=1, max_time_s=300)
+    outputs = Outputs(record=False, video=False, progress=False)
+    results = [
+        run_full(config, EpisodeOptions(sidecar=sidecar), outputs, tmp_path / str(sidecar))
+        for sidecar in (True, False)
+    ]
+    same = [{k: v for k, v in r.items() if k not in WALL_CLOCK_FIELDS} for r in results]
+    assert results[0]["all_found"]
+    assert same[0] == same[1]
+
+
+def test_episode_with_sidecar_frees_it_on_close():
+    episode = Episode(RunConfig(world="office_06", sim="full", seed=0))
+    process = episode.sensing._process
+    assert process.poll() is None  # running
+    episode.close()
+    assert process.wait(timeout=30) == 0
+    episode.close()  # idempotent
+
+
+def test_a_recorder_error_in_the_sidecar_reaches_the_episode(tmp_path):
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sensing = SidecarSensing(model, SMALL, slots=1)
+    try:
+        recorder = sensing.open_recorder(_recorder_args(tmp_path / "run.mcap"))
+        recorder.log_camera(0.0, 0, np.zeros((4, 4), np.uint8))  # not an RGB image
+        # Queued calls go with the next frames and run after their reply: the error
+        # comes with the reply after that.
+        sensing.shoot(data, [(0, "eye")])
+        sensing.collect()
+        sensing.shoot(data, [(0, "eye")])
+        with pytest.raises(ValueError, match="rgb must be") as caught:
+            sensing.collect()
+        assert any("sidecar" in note for note in caught.value.__notes__)
+        # The sidecar goes on serving frames.
+        sensing.shoot(data, [(0, "eye")])
+        t, seen = sensing.collect()
+        assert t == pytest.approx(data.time) and [k for k, _, _ in seen] == [0]
+    finally:
+        sensing.close()
+    with pytest.raises(AttributeError, match="log_"):
+        recorder.flush  # noqa: B018 (only log_* and set_* calls are forwarded)
+
+
+def test_bad_recorder_arguments_fail_at_open(tmp_path):
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    sensing = SidecarSensing(model, SMALL, slots=1)
+    try:
+        with pytest.raises(ValueError, match="n_robots"):
+            sensing.open_recorder({**_recorder_args(tmp_path / "run.mcap"), "n_robots": 0})
+    finally:
+        sensing.close()
+
+
+def test_the_recording_survives_the_episode_dying(tmp_path):
+    """If the episode's process dies, the sidecar sees its pipe close, closes the MCAP
+    with everything logged so far, and exits."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    path = tmp_path / "run.mcap"
+    sensing = SidecarSensing(model, SMALL, slots=1)
+    recorder = sensing.open_recorder(_recorder_args(path))
+    recorder.log_message(0.5, "before the end")
+    sensing.shoot(data, [(0, "eye")])  # sends the queued call with it
+    sensing.collect()
+    sensing._conn.close()  # as if this process were killed
+    assert sensing._process.wait(timeout=30) == 0
+    assert readback.is_complete(path)
+    logs = readback.read_topics(path, ["/log"])["/log"]
+    assert [m["message"] for _, m in logs] == ["before the end"]
+    images = readback.read_topics(path, ["/robot_0/camera/image"])["/robot_0/camera/image"]
+    assert len(images) == 1

@@ -114,9 +114,6 @@ class InlineSensing:
         pool: the process's renderers (one slot per robot is used).
     """
 
-    records_frames = False
-    """The recorder gets the frames from the episode (they are in :meth:`collect`)."""
-
     def __init__(self, model: mujoco.MjModel, config: CameraConfig, pool: RendererPool) -> None:
         self.camera = Camera(model, config, pool=pool)
         self._pending: tuple[float, list[tuple[int, Shot]]] | None = None
@@ -151,9 +148,6 @@ class SidecarSensing:
         config: the cameras' settings.
         slots: renderers to keep, one per robot.
     """
-
-    records_frames = True
-    """The sidecar records the frames itself; :meth:`collect` gives no images."""
 
     def __init__(self, model: mujoco.MjModel, config: CameraConfig, slots: int) -> None:
         # A fresh interpreter (its own GL), started without re-running the caller's

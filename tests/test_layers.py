@@ -21,15 +21,18 @@ PLANNING_THIRD_PARTY = {"numpy", "scipy", "networkx"}
 
 
 def _imports(path: Path) -> set[str]:
-    """Every module ``path`` imports (absolute names)."""
+    """Every module ``path`` imports (absolute names; relative ones resolved)."""
+    package = ["mjsearch", *path.parent.relative_to(PACKAGE).parts]
     names = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
             names |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names.add(node.module)
-            if node.module == "mjsearch":
-                names |= {f"mjsearch.{a.name}" for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = package[: len(package) - node.level + 1] if node.level else []
+            module = ".".join([*base, *([node.module] if node.module else [])])
+            names.add(module)
+            if module == "mjsearch" or not node.module:
+                names |= {f"{module}.{a.name}" for a in node.names}
     return names
 
 

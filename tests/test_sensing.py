@@ -13,7 +13,7 @@ from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode, EpisodeOptions
 from mjsearch.sim.full_run import Outputs, run_full
 from mjsearch.sim.result import WALL_CLOCK_FIELDS
-from mjsearch.sim.sensing import SidecarSensing, render_state, set_render_state
+from mjsearch.sim.sensing import InlineSensing, SidecarSensing, render_state, set_render_state
 
 SMALL = CameraConfig(width=64, height=48)
 SCENE = """
@@ -56,9 +56,9 @@ def test_render_state_reproduces_the_frame():
         set_render_state(copy, render_state(data)[:-8])
 
 
-def test_sidecar_and_inline_give_the_same_run(tmp_path):
+def test_sidecar_and_inline_give_the_same_run_and_recording(tmp_path):
     config = RunConfig(world="office_06", sim="full", seed=1, max_time_s=300)
-    outputs = Outputs(record=False, video=False, progress=False)
+    outputs = Outputs(record=True, video=False, progress=False)
     results = [
         run_full(config, EpisodeOptions(sidecar=sidecar), outputs, tmp_path / str(sidecar))
         for sidecar in (True, False)
@@ -66,6 +66,16 @@ def test_sidecar_and_inline_give_the_same_run(tmp_path):
     same = [{k: v for k, v in r.items() if k not in WALL_CLOCK_FIELDS} for r in results]
     assert results[0]["all_found"]
     assert same[0] == same[1]
+    # The same messages, camera images included, each at the same sim time.
+    recorded = [
+        sorted(
+            (m.topic, m.log_time, m.data)
+            for m in readback.iter_messages(tmp_path / str(sidecar) / "run.mcap")
+        )
+        for sidecar in (True, False)
+    ]
+    assert recorded[0] == recorded[1]
+    assert any(topic == "/robot_0/camera/image" for topic, _, _ in recorded[0])
 
 
 def test_episode_with_sidecar_frees_it_on_close():
@@ -96,11 +106,33 @@ def test_a_recorder_error_in_the_sidecar_reaches_the_episode(tmp_path):
         # The sidecar goes on serving frames.
         sensing.shoot(data, [(0, "eye")])
         t, seen = sensing.collect()
-        assert t == pytest.approx(data.time) and [k for k, _, _ in seen] == [0]
+        assert t == pytest.approx(data.time) and [k for k, _ in seen] == [0]
     finally:
         sensing.close()
     with pytest.raises(AttributeError, match="log_"):
         recorder.flush  # noqa: B018 (only log_* and set_* calls are forwarded)
+
+
+@pytest.mark.parametrize("sensing_type", [SidecarSensing, InlineSensing])
+def test_closing_the_recorder_with_frames_in_flight(tmp_path, sensing_type):
+    """On an error path the recorder is closed while frames are pending: the file is
+    closed cleanly, with what was logged."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    path = tmp_path / "run.mcap"
+    sensing = sensing_type(model, SMALL, slots=1)
+    try:
+        recorder = sensing.open_recorder(_recorder_args(path))
+        recorder.log_message(0.0, "first")
+        sensing.shoot(data, [(0, "eye")])
+        recorder.log_message(0.1, "after the frame")
+        recorder.close()
+    finally:
+        sensing.close()
+    assert readback.is_complete(path)
+    logs = readback.read_topics(path, ["/log"])["/log"]
+    assert [m["message"] for _, m in logs] == ["first", "after the frame"]
 
 
 def test_bad_recorder_arguments_fail_at_open(tmp_path):

@@ -284,9 +284,7 @@ class _GLRenderer:
         self, data: mujoco.MjData, cid: int, option: mujoco.MjvOption, flags: np.ndarray
     ) -> None:
         """Render camera ``cid`` into the offscreen buffer (read it before the next draw)."""
-        if self._ctx is None:
-            raise RuntimeError("the renderer was closed; render with an open RendererPool")
-        self._gl.make_current()
+        self.make_current()
         self._cam.fixedcamid = cid
         mujoco.mjv_updateScene(
             self.model, data, option, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self.scene

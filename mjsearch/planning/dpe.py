@@ -162,6 +162,8 @@ def contested(inp: PlannerInputs, coordination: str) -> np.ndarray:
     near; none under the other coordinations."""
     n_regions = inp.prob.shape[0]
     held = np.zeros(n_regions, dtype=bool)
+    if coordination not in COORDINATIONS:
+        raise ValueError(f"coordination must be one of {COORDINATIONS}, got {coordination!r}")
     if coordination not in ("closer", "exclusive"):
         return held
     others = inp.choices >= 0

@@ -42,6 +42,8 @@ class GridMap:
     inflation_radius: float = 0.0
     blocked: np.ndarray = field(init=False, repr=False)
     clearance: np.ndarray = field(init=False, repr=False)
+    free: np.ndarray = field(init=False, repr=False)
+    """C-space free cells (``~blocked``, read-only), what planners plan on."""
 
     def __post_init__(self) -> None:
         if self.resolution <= 0:
@@ -65,18 +67,13 @@ class GridMap:
         object.__setattr__(self, "blocked", blocked)
         free = ~blocked
         free.setflags(write=False)
-        object.__setattr__(self, "_free", free)
+        object.__setattr__(self, "free", free)
 
     # -- shape ---------------------------------------------------------------
     @property
     def shape(self) -> tuple[int, int]:
         """``(rows, cols)``."""
         return self.occupied.shape  # type: ignore[return-value]
-
-    @property
-    def free(self) -> np.ndarray:
-        """C-space free cells (bool ``(rows, cols)``, read-only), what planners plan on."""
-        return self._free
 
     @property
     def extent(self) -> Box:
@@ -129,10 +126,7 @@ class GridMap:
 
     def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
         """World ``x`` (per column) and ``y`` (per row) of all cell centres, m."""
-        rows, cols = self.shape
-        xs = self.origin[0] + (np.arange(cols) + 0.5) * self.resolution
-        ys = self.origin[1] + (np.arange(rows) + 0.5) * self.resolution
-        return xs, ys
+        return cell_centres(self.shape, self.origin, self.resolution)
 
     # -- regions -------------------------------------------------------------
     def box_mask(self, boxes: Iterable[Box]) -> np.ndarray:
@@ -152,12 +146,21 @@ def box_mask(
     """Cells of a ``shape`` grid (lower-left corner ``origin``, cells of ``resolution``
     m) whose centre lies in any of the axis-aligned ``boxes``: in
     ``[xmin, xmax) × [ymin, ymax)`` (bool)."""
-    rows, cols = shape
-    xs = origin[0] + (np.arange(cols) + 0.5) * resolution
-    ys = origin[1] + (np.arange(rows) + 0.5) * resolution
+    xs, ys = cell_centres(shape, origin, resolution)
     mask = np.zeros(shape, dtype=bool)
     for xmin, ymin, xmax, ymax in boxes:
         c0, c1 = np.searchsorted(xs, [xmin, xmax])
         r0, r1 = np.searchsorted(ys, [ymin, ymax])
         mask[r0:r1, c0:c1] = True
     return mask
+
+
+def cell_centres(
+    shape: tuple[int, int], origin: Sequence[float], resolution: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """World ``x`` (per column) and ``y`` (per row) of the cell centres of a ``shape``
+    grid with lower-left corner ``origin`` and cells of ``resolution``, m."""
+    rows, cols = shape
+    xs = origin[0] + (np.arange(cols) + 0.5) * resolution
+    ys = origin[1] + (np.arange(rows) + 0.5) * resolution
+    return xs, ys

@@ -58,7 +58,7 @@ import mujoco
 import numpy as np
 from scipy import ndimage
 
-from mjsearch.planning.grid import GridMap
+from mjsearch.planning.grid import GridMap, cell_centres
 from mjsearch.planning.wavefront import (
     ClearanceCost,
     DistanceFieldCache,
@@ -879,10 +879,7 @@ class _Window:
 
     def _centres(self) -> tuple[np.ndarray, np.ndarray]:
         """World x of the window's columns and y of its rows (cell centres), m."""
-        res = self.grid.resolution
-        xs = self.origin[0] + (np.arange(self.c1 - self.c0) + 0.5) * res
-        ys = self.origin[1] + (np.arange(self.r1 - self.r0) + 0.5) * res
-        return xs, ys
+        return cell_centres(self.occupied.shape, self.origin, self.grid.resolution)
 
     def add_discs(self, centres, radius: float) -> None:
         xs, ys = self._centres()

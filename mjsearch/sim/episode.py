@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from mjsearch.perception.camera import CameraConfig, RendererPool
+from mjsearch.perception.camera import CameraConfig
 from mjsearch.perception.confirm import Confirmer
 from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import distance_field
@@ -84,11 +84,6 @@ class Snapshot:
 
     time: float
     """Sim time of the tick's start, s."""
-    frames: dict = field(default_factory=dict)
-    """Robot index → ``(Frame or None, detections)`` whose detections arrived this tick
-    (None: the frame stayed in the sidecar, which records it)."""
-    frame_time: float | None = None
-    """Sim time at which those frames were taken, s."""
 
 
 class Episode:
@@ -98,8 +93,6 @@ class Episode:
         self,
         config: RunConfig,
         options: EpisodeOptions = EpisodeOptions(),  # noqa: B008 (frozen)
-        *,
-        pool: RendererPool | None = None,
     ) -> None:
         self.config = config
         self.options = options
@@ -155,19 +148,8 @@ class Episode:
         ]
         nav.link(self.navigators)
         self.bases = np.array([n.body for n in self.navigators])  # each robot's base_link
-        self._own_pool = pool is None and not options.sidecar
-        self.pool = pool
-        if options.sidecar:
-            self.sensing = SidecarSensing(self.model, options.camera, slots=config.robots)
-        else:
-            if pool is None:
-                self.pool = RendererPool(max(4, config.robots))
-            if self.pool.max_renderers < config.robots:
-                raise ValueError(
-                    f"Episode: the renderer pool keeps {self.pool.max_renderers} renderers, "
-                    f"{config.robots} robots need one each; pass RendererPool({config.robots})"
-                )
-            self.sensing = InlineSensing(self.model, options.camera, self.pool)
+        sensing = SidecarSensing if options.sidecar else InlineSensing
+        self.sensing = sensing(self.model, options.camera, slots=config.robots)
         self.camera_names = [robot_prefix(k) + CAMERA for k in range(config.robots)]
         self.confirmers = [Confirmer() for _ in range(config.robots)]
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
@@ -313,17 +295,15 @@ class Episode:
         self.sensing.shoot(self.data, views)
         self.frames_rendered += len(views)
 
-    def _look(self, snapshot: Snapshot, confirm: bool = True) -> None:
+    def _look(self) -> None:
         """The detections of the frames :meth:`_shoot` took, one camera period ago, into
         the robots' confirmers; confirmations → events (now)."""
         taken = self.sensing.collect()
         if taken is None:
             return
         t, seen = taken
-        snapshot.frame_time = t
-        for k, frame, detections in seen:
-            snapshot.frames[k] = (frame, detections)
-            if not confirm or self.coordinator.state(k) is RobotState.FAILED:
+        for k, detections in seen:
+            if self.coordinator.state(k) is RobotState.FAILED:
                 continue
             fresh = [d for d in detections if d.target not in self.found_colors]
             for found in self.confirmers[k].update(fresh, t):
@@ -395,7 +375,7 @@ class Episode:
             self._contacts()
             if float(self.data.time) + 1e-9 >= next_camera:
                 next_camera += camera_period
-                self._look(snapshot)
+                self._look()
                 if self.coordinator.done:
                     for observe in observers:
                         observe(snapshot)
@@ -410,21 +390,13 @@ class Episode:
                 progress(
                     float(self.data.time), len(self.found_colors), len(self.coordinator.coverage)
                 )
-        # The last frames taken: recorded, too late to count.
-        final = Snapshot(time=float(self.data.time))
-        self._look(final, confirm=False)
-        if final.frames:
-            for observe in observers:
-                observe(final)
+        self.sensing.collect()  # the last frames taken: recorded, too late to count
         self.wall_time_s = time.perf_counter() - start
         return self.coordinator.result()
 
     def close(self) -> None:
-        """Stop the sensing (closing a recorder left open in the sidecar) and free the
-        renderers if this episode made them (idempotent)."""
+        """Stop the sensing: close a recorder left open, free the renderers (idempotent)."""
         self.sensing.close()
-        if self._own_pool:
-            self.pool.close()
 
     def __enter__(self) -> Episode:
         return self

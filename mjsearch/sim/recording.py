@@ -2,9 +2,10 @@
 
 The recorder (``mjsearch.record``) takes plain data; this adapter reads the
 episode's state after each control tick and logs what changed, each topic at
-its own rate: ``/tf`` every tick, camera frames when taken, scans when the
-laser fired, paths when replanned, map, targets, decisions and state at the
-coordinator's events. The video is fed through the recorder, so that
+its own rate: ``/tf`` every tick, scans when the laser fired, paths when
+replanned, map, targets, decisions and state at the coordinator's events. The
+recorder is the episode's sensing's (``sim/sensing.py``), which logs the camera
+frames itself, at the time they were taken. The video is fed through the recorder, so that
 ``mjsearch video run.mcap`` renders the very same frames from the file alone.
 """
 
@@ -86,7 +87,7 @@ class EpisodeRecording:
             "laser_pos": tuple(laser_pos),
             "allow_overwrite": True,
         }
-        # A Recorder here, or (sidecar) a proxy of the one in the sidecar process.
+        # Camera frames reach the recorder from the sensing itself, at their own time.
         self.rec = episode.sensing.open_recorder(recorder, video)
         self._scan_time = [-1.0] * episode.config.robots
         self._paths: list = [None] * episode.config.robots
@@ -130,9 +131,6 @@ class EpisodeRecording:
         ep = self.episode
         data = ep.data
         t = float(data.time)
-        for k, (frame, detections) in snapshot.frames.items():
-            if frame is not None:  # else the sidecar recorded it
-                self.rec.log_camera(snapshot.frame_time, k, frame.rgb, detections)
         self._log_coordinator(snapshot.time)
         self.rec.log_tf(t, data.xpos[ep.bases], data.xquat[ep.bases])
         for k, navigator in enumerate(ep.navigators):

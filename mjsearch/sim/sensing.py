@@ -9,6 +9,9 @@ same detections, so the same run:
 - :class:`InlineSensing` renders, detects and records in this process; the
   software rasteriser fills a frame on its own threads while the physics and
   the navigators go on.
+
+Either way the recorder is reached through a :class:`RecorderProxy`, and each
+frame is recorded at its own time, before the calls made after it was taken.
 - :class:`SidecarSensing` does all three in a second process (the *sidecar*),
   beside the physics and navigation: it receives, per camera tick, the
   kinematic state the renderer reads (``RENDER_STATE``, copied from the
@@ -65,9 +68,8 @@ _MAX_BACKLOG = 4096  # recorder calls the sidecar may hold back before it catche
 
 View = tuple[int, str]
 """``(robot index, camera name)``."""
-Seen = tuple[int, Frame | None, list[Detection]]
-"""What one robot's frame gave: ``(robot, frame or None, detections)``; the frame is
-None when it stayed in the sidecar (which records it itself)."""
+Seen = tuple[int, list[Detection]]
+"""What one robot's frame gave: ``(robot, detections)``."""
 
 
 def render_state(data: mujoco.MjData) -> bytes:
@@ -108,36 +110,83 @@ def open_recorder(recorder: dict[str, Any], video: dict[str, Any] | None):
 class InlineSensing:
     """Cameras, detection and recorder in this process.
 
+    The recorder's calls made while frames are pending wait for them: the frames
+    are recorded first, at their own time, when :meth:`collect` reads them.
+
     Args:
         model: the episode's compiled model.
         config: the cameras' settings.
-        pool: the process's renderers (one slot per robot is used).
+        slots: frames in flight at once (one renderer each): one per robot.
     """
 
-    def __init__(self, model: mujoco.MjModel, config: CameraConfig, pool: RendererPool) -> None:
-        self.camera = Camera(model, config, pool=pool)
+    def __init__(self, model: mujoco.MjModel, config: CameraConfig, slots: int) -> None:
+        self._pool = RendererPool(max(1, slots))
+        self.camera = Camera(model, config, pool=self._pool)
         self._pending: tuple[float, list[tuple[int, Shot]]] | None = None
+        self._recorder = None
+        self._held: list[tuple[str, tuple, dict]] = []
 
     def shoot(self, data: mujoco.MjData, views: Sequence[View]) -> None:
         """Render each view in the state ``data`` holds now (read by :meth:`collect`)."""
         shots = [(k, self.camera.shoot(data, name, slot=k)) for k, name in views]
         self._pending = (float(data.time), shots)
 
-    def collect(self) -> tuple[float, list[Seen]] | None:
+    def develop(self) -> tuple[float, list[tuple[int, Frame, list[Detection]]]] | None:
         """The last :meth:`shoot`'s frames and detections with their sim time (s), or
-        None if nothing is pending."""
+        None if nothing is pending; nothing is recorded."""
         if self._pending is None:
             return None
         t, shots = self._pending
         self._pending = None
         return t, [(k, *self.camera.develop(shot)) for k, shot in shots]
 
+    def collect(self) -> tuple[float, list[Seen]] | None:
+        """The detections of the last :meth:`shoot` with its sim time (s), or None; the
+        frames are recorded, then the calls that waited for them."""
+        developed = self.develop()
+        if developed is None:
+            return None
+        t, seen = developed
+        if self._recorder is not None:
+            for k, frame, found in seen:
+                self._recorder.log_camera(t, k, frame.rgb, found)
+            self._release()
+        return t, [(k, found) for k, _, found in seen]
+
     def open_recorder(self, recorder: dict[str, Any], video: dict[str, Any] | None = None):
-        """The run's ``Recorder`` (see :func:`open_recorder`)."""
-        return open_recorder(recorder, video)
+        """Open the run's ``Recorder`` (:func:`open_recorder`); returns its proxy."""
+        self._recorder = open_recorder(recorder, video)
+        return RecorderProxy(self)
+
+    def call(self, name: str, args: tuple, kwargs: dict) -> None:
+        """One recorder call: now, or after the pending frames (arrays copied now)."""
+        if self._pending is None:
+            getattr(self._recorder, name)(*args, **kwargs)
+        else:
+            self._held.append(_pack(name, args, kwargs))
+
+    def close_recorder(self) -> None:
+        """Make the waiting calls (frames still pending are not recorded) and close."""
+        if self._recorder is None:
+            return
+        try:
+            self._release()
+        finally:
+            rec, self._recorder = self._recorder, None
+            rec.close()
 
     def close(self) -> None:
+        """Close the recorder and free the renderers (idempotent)."""
         self._pending = None
+        try:
+            self.close_recorder()
+        finally:
+            self._pool.close()
+
+    def _release(self) -> None:
+        held, self._held = self._held, []
+        for name, args, kwargs in held:
+            getattr(self._recorder, name)(*_unpack(args), **_unpack(kwargs))
 
 
 class SidecarSensing:
@@ -147,9 +196,18 @@ class SidecarSensing:
         model: the episode's compiled model (the sidecar gets a copy).
         config: the cameras' settings.
         slots: renderers to keep, one per robot.
+
+    Raises:
+        ValueError: the model has tendons, flexes or skins, whose render state the
+            sidecar does not copy (use :class:`InlineSensing`).
     """
 
     def __init__(self, model: mujoco.MjModel, config: CameraConfig, slots: int) -> None:
+        if model.ntendon or model.nflex or model.nskin:
+            raise ValueError(
+                "the sidecar copies the poses of bodies, geoms, cameras and lights only; "
+                "this world has tendons, flexes or skins: run with --no-sidecar"
+            )
         # A fresh interpreter (its own GL), started without re-running the caller's
         # main module (as multiprocessing's spawn would), on a socket pair.
         ours, theirs = socket.socketpair()
@@ -168,8 +226,12 @@ class SidecarSensing:
         self._calls: list[tuple[str, tuple, dict]] = []
         self._recording = False
         self._closed = False
-        self._send(("init", pickle.dumps(model), config, slots))
-        self._reply("ready", timeout=STARTUP_TIMEOUT_S)
+        try:
+            self._send(("init", pickle.dumps(model), config, slots))
+            self._reply("ready", timeout=STARTUP_TIMEOUT_S)
+        except BaseException:
+            self.close()
+            raise
 
     # -- cameras ------------------------------------------------------------------------
     def shoot(self, data: mujoco.MjData, views: Sequence[View]) -> None:
@@ -185,14 +247,14 @@ class SidecarSensing:
         if not self._pending:
             return None
         self._pending = False
-        t, seen = self._reply("seen")
-        return t, seen
+        return self._reply("seen")
 
     # -- recorder -----------------------------------------------------------------------
     def open_recorder(self, recorder: dict[str, Any], video: dict[str, Any] | None = None):
         """Open the run's ``Recorder`` in the sidecar; returns its :class:`RecorderProxy`."""
         if self._recording:
             raise SensingError("SidecarSensing: a recorder is open already")
+        self.collect()  # a reply due first
         self._send(("open", recorder, video))
         self._reply("opened")
         self._recording = True
@@ -202,17 +264,17 @@ class SidecarSensing:
         """Queue one recorder call. Array arguments are copied now, so that changes made
         to them before the call is sent do not reach it; other arguments must not be
         changed in place after the call (the recording's are all fresh)."""
-        args = tuple(_Packed.of(a) for a in args)
-        kwargs = {k: _Packed.of(v) for k, v in kwargs.items()}
-        self._calls.append((name, args, kwargs))
+        self._calls.append(_pack(name, args, kwargs))
         if len(self._calls) >= _FLUSH_CALLS:
             self._send(("calls", self._take_calls()))
 
     def close_recorder(self) -> None:
-        """Send the queued calls and close the recorder; returns when the file is closed."""
+        """Send the queued calls and close the recorder; returns when the file is closed
+        (frames still pending are recorded, their detections dropped)."""
         if not self._recording:
             return
         self._recording = False
+        self.collect()  # a reply due first
         self._send(("close", self._take_calls()))
         self._reply("closed")
 
@@ -223,13 +285,11 @@ class SidecarSensing:
             return
         self._closed = True
         try:
-            if self._recording:
-                self.close_recorder()
-            if self._pending:
-                self.collect()
+            self.close_recorder()
+            self.collect()
             self._send(("exit",))
         except SensingError:
-            pass
+            pass  # gone already
         finally:
             self._conn.close()
             try:
@@ -250,9 +310,16 @@ class SidecarSensing:
             raise self._gone(exc) from None
 
     def _reply(self, kind: str, timeout: float | None = None):
+        """The sidecar's next answer, which must be ``kind``; raises what it sent as an
+        error, or ``SensingError`` if it died or did not answer within ``timeout`` s."""
+        waited = 0.0
         try:
-            if timeout is not None and not self._conn.poll(timeout):
-                raise SensingError(f"the sidecar did not start within {timeout:.0f} s")
+            while not self._conn.poll(1.0):
+                waited += 1.0
+                if self._process.poll() is not None:
+                    raise EOFError("the sidecar exited")
+                if timeout is not None and waited >= timeout:
+                    raise SensingError(f"the sidecar did not answer within {timeout:.0f} s")
             got = self._conn.recv()
         except (EOFError, ConnectionResetError, OSError) as exc:
             raise self._gone(exc) from None
@@ -260,7 +327,7 @@ class SidecarSensing:
             raise got[1]
         if got[0] != kind:
             raise SensingError(f"the sidecar answered {got[0]!r} where {kind!r} was due")
-        return got[1] if len(got) == 2 else got[1:]
+        return got[1]
 
     def _gone(self, exc: BaseException) -> SensingError:
         with contextlib.suppress(subprocess.TimeoutExpired):
@@ -273,10 +340,11 @@ class SidecarSensing:
 
 
 class RecorderProxy:
-    """Stands for the sidecar's ``Recorder``: its ``log_*``/``set_*`` methods queue the
-    call (no return value); :meth:`close` closes the real one."""
+    """Stands for the run's ``Recorder`` (:class:`InlineSensing` or
+    :class:`SidecarSensing` makes the calls): its ``log_*``/``set_*`` methods pass the
+    call on (no return value); :meth:`close` closes the real one."""
 
-    def __init__(self, sensing: SidecarSensing) -> None:
+    def __init__(self, sensing: InlineSensing | SidecarSensing) -> None:
         self._sensing = sensing
 
     def __getattr__(self, name: str):
@@ -287,6 +355,7 @@ class RecorderProxy:
         def call(*args, **kwargs) -> None:
             sensing.call(name, args, kwargs)
 
+        setattr(self, name, call)  # found directly from now on
         return call
 
     def close(self) -> None:
@@ -310,27 +379,21 @@ def _serve(conn: Connection) -> None:
         _, model_bytes, config, slots = conn.recv()
         model = pickle.loads(model_bytes)
         data = mujoco.MjData(model)
-        pool = RendererPool(max(1, slots))
-        camera = Camera(model, config, pool=pool)
+        cameras = InlineSensing(model, config, slots)  # its recorder stays unused
         conn.send(("ready", None))
     except BaseException as exc:  # noqa: BLE001 (reported to the episode)
         _send_error(conn, exc)
         return
     error: BaseException | None = None  # of a call that had no reply; sent with the next
 
-    def replay(calls: list[tuple[str, tuple, dict]]) -> None:
+    def replay(name: str, args: tuple, kwargs: dict) -> None:
         nonlocal error
-        if recorder is None:
+        if recorder is None or error is not None:
             return
-        for name, args, kwargs in calls:
-            if error is not None:
-                return
-            try:
-                args = tuple(_Packed.open(a) for a in args)
-                kwargs = {k: _Packed.open(v) for k, v in kwargs.items()}
-                getattr(recorder, name)(*args, **kwargs)
-            except BaseException as exc:  # noqa: BLE001 (reported at the next reply)
-                error = exc
+        try:
+            getattr(recorder, name)(*_unpack(args), **_unpack(kwargs))
+        except BaseException as exc:  # noqa: BLE001 (reported at the next reply)
+            error = exc
 
     def reply(message: tuple) -> None:
         nonlocal error
@@ -346,14 +409,14 @@ def _serve(conn: Connection) -> None:
 
     def catch_up() -> None:
         while backlog:
-            replay([backlog.popleft()])
+            replay(*backlog.popleft())
 
     try:
         while True:
             if len(backlog) > _MAX_BACKLOG:
                 catch_up()
             while backlog and not conn.poll():
-                replay([backlog.popleft()])
+                replay(*backlog.popleft())
             try:
                 message = conn.recv()
             except (EOFError, OSError):
@@ -366,14 +429,12 @@ def _serve(conn: Connection) -> None:
             try:
                 if kind == "shoot":
                     _, t, state, views, calls = message
-                    try:
-                        seen = _look(camera, data, state, views)
-                    except BaseException as exc:  # noqa: BLE001 (the episode waits for a reply)
-                        _send_error(conn, exc)
-                        continue
-                    reply(("seen", (t, [(k, None, found) for k, _, found in seen])))
+                    backlog.extend(calls)
+                    set_render_state(data, state)
+                    cameras.shoot(data, views)
+                    _, seen = cameras.develop()
+                    reply(("seen", (t, [(k, found) for k, _, found in seen])))
                     if recorder is not None:
-                        backlog.extend(calls)
                         backlog.extend(
                             ("log_camera", (t, k, frame.rgb, found), {}) for k, frame, found in seen
                         )
@@ -384,23 +445,36 @@ def _serve(conn: Connection) -> None:
                     recorder = open_recorder(message[1], message[2])
                     reply(("opened", None))
                 elif kind == "close":
+                    backlog.extend(message[1])
                     catch_up()
-                    replay(message[1])
                     rec, recorder = recorder, None
                     if rec is not None:
                         rec.close()
                     reply(("closed", None))
-            except BaseException as exc:  # noqa: BLE001 (reported to the episode)
-                if kind in ("open", "close"):
-                    _send_error(conn, exc)
-                else:
-                    error = error or exc
+            except OSError:
+                break  # the episode's end of the pipe is gone
+            except BaseException as exc:  # noqa: BLE001 (the episode waits for a reply)
+                error = None
+                _send_error(conn, exc)
     finally:
+        catch_up()
         if recorder is not None:
             with contextlib.suppress(Exception):
                 recorder.close()
-        pool.close()
+        cameras.close()
         conn.close()
+
+
+def _pack(name: str, args: tuple, kwargs: dict) -> tuple[str, tuple, dict]:
+    """A recorder call with its arrays copied as :class:`_Packed`."""
+    return name, tuple(_Packed.of(a) for a in args), {k: _Packed.of(v) for k, v in kwargs.items()}
+
+
+def _unpack(values):
+    """:func:`_pack`'s arguments (a tuple or a dict) with the arrays back."""
+    if isinstance(values, dict):
+        return {k: _Packed.open(v) for k, v in values.items()}
+    return tuple(_Packed.open(v) for v in values)
 
 
 class _Packed(tuple):
@@ -418,13 +492,6 @@ class _Packed(tuple):
             dtype, shape, raw = value
             return np.frombuffer(raw, dtype=dtype).reshape(shape)
         return value
-
-
-def _look(camera: Camera, data: mujoco.MjData, state: bytes, views) -> list[Seen]:
-    """Render and detect each view in ``state`` (:func:`render_state`)."""
-    set_render_state(data, state)
-    shots = [(k, camera.shoot(data, name, slot=k)) for k, name in views]
-    return [(k, *camera.develop(shot)) for k, shot in shots]
 
 
 def _send_error(conn, exc: BaseException) -> None:

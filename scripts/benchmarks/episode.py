@@ -17,6 +17,7 @@ from pathlib import Path
 
 import mujoco
 
+from benchmarks import row
 from mjsearch.perception.camera import CameraConfig
 from mjsearch.robot.model import CAMERA
 from mjsearch.sim.config import RunConfig
@@ -69,22 +70,22 @@ def run(quick: bool) -> list[dict]:
         sim = result["full"]["sim_time_s"]
         wall = sim / result["real_time_factor"]
         rows.append(
-            {
-                "name": f"full run office_25 DPE, {label}, video off",
-                "value": result["real_time_factor"],
-                "unit": "x real time",
-                "target": {"recording on": ">= 15", "recording off": ">= 25"}.get(label),
-                "note": f"{sim:.0f} s sim in {wall:.1f} s wall; {result['outcome']}",
-            }
+            row(
+                f"full run office_25 DPE, {label}, video off",
+                result["real_time_factor"],
+                "x real time",
+                {"recording on": ">= 15", "recording off": ">= 25"}.get(label),
+                f"{sim:.0f} s sim in {wall:.1f} s wall; {result['outcome']}",
+            )
         )
         rows.append(
-            {
-                "name": f"full run wall time / raw (mj_step + render), {label}",
-                "value": wall / raw,
-                "unit": "ratio",
-                "target": "<= 1.5" if label == "recording on" else None,
-                "note": f"raw {raw:.1f} s = {steps} mj_step {step_s:.1f} s + "
+            row(
+                f"full run wall time / raw (mj_step + render), {label}",
+                wall / raw,
+                "ratio",
+                "<= 1.5" if label == "recording on" else None,
+                f"raw {raw:.1f} s = {steps} mj_step {step_s:.1f} s + "
                 f"{frames} renders {render_s:.1f} s",
-            }
+            )
         )
     return rows

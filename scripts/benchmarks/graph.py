@@ -6,6 +6,7 @@ import time
 
 import numpy as np
 
+from benchmarks import row
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.runner import graph_episode
@@ -19,13 +20,13 @@ def run(quick: bool) -> list[dict]:
     search_world = prepare(world)
     tables_s = time.perf_counter() - start
     rows = [
-        {
-            "name": "region tables, office_40 (entries, coverage, fields)",
-            "value": tables_s,
-            "unit": "s",
-            "target": None,
-            "note": "once per world and process; cached",
-        }
+        row(
+            "region tables, office_40 (entries, coverage, fields)",
+            tables_s,
+            "s",
+            None,
+            "once per world and process; cached",
+        )
     ]
     for name in ("RS", "PB", "DPE"):
         strategy = StrategyConfig(name=name)
@@ -36,13 +37,13 @@ def run(quick: bool) -> list[dict]:
             graph_episode(search_world, config)
             times.append(time.perf_counter() - t0)
         rows.append(
-            {
-                "name": f"graph episode, office_40, {name}, 2 robots, 3 targets",
-                "value": 1e3 * float(np.median(times)),
-                "unit": "ms",
-                "target": "<= 20" if name == "DPE" else None,
-                "note": f"median of {len(times)} seeds; max {1e3 * max(times):.1f} ms",
-            }
+            row(
+                f"graph episode, office_40, {name}, 2 robots, 3 targets",
+                1e3 * float(np.median(times)),
+                "ms",
+                "<= 20" if name == "DPE" else None,
+                f"median of {len(times)} seeds; max {1e3 * max(times):.1f} ms",
+            )
         )
     rows += _search_times(quick)
     return rows
@@ -74,12 +75,12 @@ def _search_times(quick: bool) -> list[dict]:
         done = np.array([t for t in times if t is not None])
         label = name + "".join(f" {v}" for v in extra.values())
         rows.append(
-            {
-                "name": f"mean search time, office_25 graph, {label}",
-                "value": float(done.mean()),
-                "unit": "s",
-                "target": None,
-                "note": f"35 seeds, sd {done.std(ddof=1):.0f} s, {35 - len(done)} timed out",
-            }
+            row(
+                f"mean search time, office_25 graph, {label}",
+                float(done.mean()),
+                "s",
+                None,
+                f"35 seeds, sd {done.std(ddof=1):.0f} s, {35 - len(done)} timed out",
+            )
         )
     return rows

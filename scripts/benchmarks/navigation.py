@@ -13,6 +13,7 @@ import time
 import mujoco
 import numpy as np
 
+from benchmarks import row
 from mjsearch.robot.navigator import Arrived, Navigator, link
 from mjsearch.robot.sensors import RangeSensors
 from mjsearch.world.attach import attach_robot
@@ -72,23 +73,23 @@ def _sensors(quick: bool) -> list[dict]:
 
     raw_sonar_us = _best_us(raw_sonar, n)
     return [
-        {
-            "name": f"laser sweep ({beams} beams), office_25 + 2 robots",
-            "value": laser_us,
-            "unit": "µs",
-            "target": None,
-            "note": f"bare mj_multiRay of the same rays {raw_laser_us:.0f} µs "
+        row(
+            f"laser sweep ({beams} beams), office_25 + 2 robots",
+            laser_us,
+            "µs",
+            None,
+            f"bare mj_multiRay of the same rays {raw_laser_us:.0f} µs "
             f"({laser_us / raw_laser_us:.2f}×); {model.ngeom} geoms",
-        },
-        {
-            "name": f"sonar ring (16 × {k} rays, mj_ray)",
-            "value": sonar_us,
-            "unit": "µs",
-            "target": None,
-            "note": f"bare mj_ray loop of the same rays {raw_sonar_us:.0f} µs "
+        ),
+        row(
+            f"sonar ring (16 × {k} rays, mj_ray)",
+            sonar_us,
+            "µs",
+            None,
+            f"bare mj_ray loop of the same rays {raw_sonar_us:.0f} µs "
             f"({sonar_us / raw_sonar_us:.2f}×); one mj_multiRay call costs ~17 µs of "
             "per-geom set-up, so 16 origins use mj_ray",
-        },
+        ),
     ]
 
 
@@ -127,23 +128,23 @@ def _control(quick: bool) -> list[dict]:
     rtf = sim_s / wall_s
     bare_rtf = steps * model2.opt.timestep / bare_s
     return [
-        {
-            "name": "control tick (Navigator.update), 1 robot",
-            "value": float(ticks_us.mean()),
-            "unit": "µs",
-            "target": None,
-            "note": f"median {np.median(ticks_us):.0f} µs, p99 {np.percentile(ticks_us, 99):.0f} "
+        row(
+            "control tick (Navigator.update), 1 robot",
+            float(ticks_us.mean()),
+            "µs",
+            None,
+            f"median {np.median(ticks_us):.0f} µs, p99 {np.percentile(ticks_us, 99):.0f} "
             f"µs, max {ticks_us.max():.0f} µs (a plan) over {len(ticks_us)} ticks at 20 Hz; "
             "laser and sonar at 10 Hz inside",
-        },
-        {
-            "name": "real-time factor, 1 robot driving a leg",
-            "value": rtf,
-            "unit": "× real",
-            "target": None,
-            "note": f"{sim_s:.1f} s simulated in {wall_s:.2f} s; bare mj_step on the same "
+        ),
+        row(
+            "real-time factor, 1 robot driving a leg",
+            rtf,
+            "× real",
+            None,
+            f"{sim_s:.1f} s simulated in {wall_s:.2f} s; bare mj_step on the same "
             f"model {bare_rtf:.0f}× ({rtf / bare_rtf:.2f} of it)",
-        },
+        ),
     ]
 
 
@@ -173,15 +174,15 @@ def _team(quick: bool) -> list[dict]:
         mujoco.mj_step(model, data, nstep=n)
     us = np.array(ticks) * 1e6
     return [
-        {
-            "name": "control tick, 2 robots passing in a corridor",
-            "value": float(np.median(us)),
-            "unit": "µs",
-            "target": None,
-            "note": f"median per robot; mean {us.mean():.0f} µs, p99 {np.percentile(us, 99):.0f} "
+        row(
+            "control tick, 2 robots passing in a corridor",
+            float(np.median(us)),
+            "µs",
+            None,
+            f"median per robot; mean {us.mean():.0f} µs, p99 {np.percentile(us, 99):.0f} "
             f"µs (window plans round the other robot); both arrived by {data.time:.1f} s "
             f"(7 m each, 14 s nominal): {sorted(arrived)}",
-        }
+        )
     ]
 
 

@@ -19,6 +19,7 @@ import numpy as np
 from scipy.sparse import coo_array
 from scipy.sparse.csgraph import dijkstra
 
+from benchmarks import row
 from mjsearch.planning import wavefront as wf
 
 CELL_M = 0.05
@@ -181,51 +182,50 @@ def _measure(free: np.ndarray, label: str, quick: bool) -> list[dict]:
 
     field_ms, ref_ms, pre_ms = _ms(t_field), _ms(t_ref), _ms(t_ref_pre)
     return [
-        {
-            "name": f"distance_field, {label} grid @ 5 cm",
-            "value": field_ms,
-            "unit": "ms",
-            "target": "≤ 50 ms",
-            "note": f"{shape}; {index.sub.size} subgoals, {index.sub_graph.nnz // 2} edges; "
+        row(
+            f"distance_field, {label} grid @ 5 cm",
+            field_ms,
+            "ms",
+            "≤ 50 ms",
+            f"{shape}; {index.sub.size} subgoals, {index.sub_graph.nnz // 2} edges; "
             f"{pre_ms / field_ms:.1f}× faster than Dijkstra on the prebuilt graph, "
             f"{ref_ms / field_ms:.0f}× than from scratch; max |Δ| vs SciPy {err:.1e} m",
-        },
-        {
-            "name": f"distance_field per-map precomputation, {label}",
-            "value": _ms(t_index),
-            "unit": "ms",
-            "target": None,
-            "note": "once per map (subgoals, their graph and rays), cached by map content",
-        },
-        {
-            "name": f"SciPy dijkstra from scratch (reference), {label}",
-            "value": ref_ms,
-            "unit": "ms",
-            "target": None,
-            "note": f"graph build {_ms(t_build):.0f} ms + dijkstra {pre_ms:.0f} ms, "
-            "same grid and goals",
-        },
-        {
-            "name": f"SciPy dijkstra on prebuilt graph (reference), {label}",
-            "value": pre_ms,
-            "unit": "ms",
-            "target": None,
-            "note": "the best a per-map cached CSR graph gives",
-        },
-        {
-            "name": f"extract_path + simplify_path, {label}",
-            "value": _ms([a + b for a, b in zip(t_path, t_simple, strict=True)]),
-            "unit": "ms",
-            "target": None,
-            "note": f"extract {_ms(t_path):.1f} ms + simplify {_ms(t_simple):.1f} ms; "
+        ),
+        row(
+            f"distance_field per-map precomputation, {label}",
+            _ms(t_index),
+            "ms",
+            None,
+            "once per map (subgoals, their graph and rays), cached by map content",
+        ),
+        row(
+            f"SciPy dijkstra from scratch (reference), {label}",
+            ref_ms,
+            "ms",
+            None,
+            f"graph build {_ms(t_build):.0f} ms + dijkstra {pre_ms:.0f} ms, same grid and goals",
+        ),
+        row(
+            f"SciPy dijkstra on prebuilt graph (reference), {label}",
+            pre_ms,
+            "ms",
+            None,
+            "the best a per-map cached CSR graph gives",
+        ),
+        row(
+            f"extract_path + simplify_path, {label}",
+            _ms([a + b for a, b in zip(t_path, t_simple, strict=True)]),
+            "ms",
+            None,
+            f"extract {_ms(t_path):.1f} ms + simplify {_ms(t_simple):.1f} ms; "
             f"median path {statistics.median(lengths):.0f} cells → "
             f"{statistics.median(waypoints):.0f} waypoints",
-        },
-        {
-            "name": f"distance_field with ClearanceCost, {label}",
-            "value": _ms(t_clear),
-            "unit": "ms",
-            "target": None,
-            "note": "radius 0.5 m, weight 1; Dijkstra on the cached full graph and costs",
-        },
+        ),
+        row(
+            f"distance_field with ClearanceCost, {label}",
+            _ms(t_clear),
+            "ms",
+            None,
+            "radius 0.5 m, weight 1; Dijkstra on the cached full graph and costs",
+        ),
     ]

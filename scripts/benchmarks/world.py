@@ -8,6 +8,7 @@ import mujoco
 import numpy as np
 from scipy import ndimage
 
+from benchmarks import row
 from mjsearch.robot.drive import wheel_rates
 from mjsearch.robot.model import ROBOT_RADIUS_M, WHEEL_ACTUATORS
 from mjsearch.world.attach import attach_robot
@@ -37,14 +38,14 @@ def _steps_per_second(quick: bool) -> list[dict]:
         mujoco.mj_step(model, data, nstep=n)
         best = max(best, n / (time.perf_counter() - start))
     return [
-        {
-            "name": "mj_step, office_25 + 2 robots",
-            "value": best,
-            "unit": "steps/s",
-            "target": None,
-            "note": f"timestep {model.opt.timestep * 1e3:g} ms → {best * model.opt.timestep:.0f}× "
+        row(
+            "mj_step, office_25 + 2 robots",
+            best,
+            "steps/s",
+            None,
+            f"timestep {model.opt.timestep * 1e3:g} ms → {best * model.opt.timestep:.0f}× "
             f"real time; {model.ngeom} geoms, {model.nbody} bodies",
-        }
+        )
     ]
 
 
@@ -59,14 +60,14 @@ def _grid_build(quick: bool) -> list[dict]:
         ndimage.distance_transform_edt(~grid.occupied)
         edt.append(time.perf_counter() - start)
     return [
-        {
-            "name": "GridMap build, office_40 (5 cm, inflated)",
-            "value": 1e3 * float(np.median(times)),
-            "unit": "ms",
-            "target": None,
-            "note": f"{grid.shape[0]}×{grid.shape[1]} cells, {len(world.obstacle_geoms)} geoms; "
+        row(
+            "GridMap build, office_40 (5 cm, inflated)",
+            1e3 * float(np.median(times)),
+            "ms",
+            None,
+            f"{grid.shape[0]}×{grid.shape[1]} cells, {len(world.obstacle_geoms)} geoms; "
             f"one bare EDT of the same grid: {1e3 * float(np.median(edt)):.1f} ms",
-        }
+        )
     ]
 
 

@@ -21,7 +21,7 @@ from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.record import readback
 from mjsearch.record.mcap_recorder import DEFAULT_EPOCH_NS
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import EpisodeOptions
+from mjsearch.sim.episode import Episode, EpisodeOptions
 from mjsearch.sim.full_run import Outputs, run_full
 from mjsearch.sim.result import WALL_CLOCK_FIELDS
 
@@ -212,3 +212,29 @@ def test_interrupted_run_keeps_what_it_recorded(tmp_path):
     topics = readback.read_topics(out / "run.mcap")
     assert len(topics["/tf"]) > 10
     assert topics["/search/state"][-1][1]["event"] == "interrupted"
+
+
+def test_touches_are_counted_once_each():
+    """A robot touching another counts once per touching geom pair, not once per tick
+    in contact; a new touch after they part counts again."""
+    config = RunConfig(world="office_06", sim="full", seed=0)
+    episode = Episode(config, EpisodeOptions(sidecar=False))
+    try:
+        model, data = episode.model, episode.data
+        qadr = model.jnt_qposadr[model.body_jntadr[episode.navigators[1].body]]
+        apart = data.qpos[qadr : qadr + 2].copy()
+        close = data.qpos[:2] + [0.3, 0.0]  # robot_0's free joint comes first
+
+        def place(xy) -> int:
+            data.qpos[qadr : qadr + 2] = xy
+            mujoco.mj_forward(model, data)
+            episode._contacts()
+            return episode.collisions
+
+        first = place(close)
+        assert first > 0
+        assert place(close + [0.01, 0.0]) == first  # still the same touch
+        assert place(apart) == first
+        assert place(close) == 2 * first
+    finally:
+        episode.close()

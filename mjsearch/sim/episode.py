@@ -172,11 +172,15 @@ class Episode:
         self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
         self._robot_geoms = self._geoms_of_robots()
         self._solid = self._solid_geoms()
-        # Per geom: its robot's index (-1: none), and whether a robot must not touch it.
-        self._robot_of_geom = np.full(self.model.ngeom, -1)
-        self._robot_of_geom[list(self._robot_geoms)] = list(self._robot_geoms.values())
-        self._solid_geom = np.zeros(self.model.ngeom, dtype=bool)
-        self._solid_geom[list(self._solid)] = True
+        # Per geom pair: a touch that counts (two robots, or a robot and a solid geom).
+        robot_of = np.full(self.model.ngeom, -1)
+        robot_of[list(self._robot_geoms)] = list(self._robot_geoms.values())
+        solid = np.zeros(self.model.ngeom, dtype=bool)
+        solid[list(self._solid)] = True
+        ra, rb = robot_of[:, None], robot_of[None, :]
+        self._counts = ((ra >= 0) | (rb >= 0)) & (
+            ((ra >= 0) & (rb >= 0) & (ra != rb)) | solid[:, None] | solid[None, :]
+        )
         self.interrupted = False
         self.wall_time_s = 0.0
         self.frames_rendered = 0
@@ -326,15 +330,9 @@ class Episode:
         if n == 0:
             self._touching = set()
             return
-        contact = self.data.contact
-        a, b = contact.geom1[:n], contact.geom2[:n]
-        ra, rb = self._robot_of_geom[a], self._robot_of_geom[b]
-        robots = (ra >= 0) | (rb >= 0)
-        bad = robots & (
-            ((ra >= 0) & (rb >= 0) & (ra != rb)) | self._solid_geom[a] | self._solid_geom[b]
-        )
-        pairs = np.sort(np.stack([a[bad], b[bad]], axis=1), axis=1)
-        now = set(map(tuple, pairs.tolist()))
+        geoms = self.data.contact.geom[:n]
+        bad = self._counts[geoms[:, 0], geoms[:, 1]]
+        now = set(map(tuple, np.sort(geoms[bad], axis=1).tolist())) if bad.any() else set()
         self.collisions += len(now - self._touching)
         self._touching = now
 

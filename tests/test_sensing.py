@@ -95,13 +95,14 @@ def test_a_recorder_error_in_the_sidecar_reaches_the_episode(tmp_path):
     try:
         recorder = sensing.open_recorder(_recorder_args(tmp_path / "run.mcap"))
         recorder.log_camera(0.0, 0, np.zeros((4, 4), np.uint8))  # not an RGB image
-        # Queued calls go with the next frames and run after their reply: the error
-        # comes with the reply after that.
-        sensing.shoot(data, [(0, "eye")])
-        sensing.collect()
-        sensing.shoot(data, [(0, "eye")])
+        # Queued calls go with the next frames and run after their reply, when the
+        # sidecar has time: the error comes with a later reply, at the latest when the
+        # recorder closes.
         with pytest.raises(ValueError, match="rgb must be") as caught:
-            sensing.collect()
+            for _ in range(20):
+                sensing.shoot(data, [(0, "eye")])
+                sensing.collect()
+            sensing.close_recorder()
         assert any("sidecar" in note for note in caught.value.__notes__)
         # The sidecar goes on serving frames.
         sensing.shoot(data, [(0, "eye")])

@@ -63,6 +63,10 @@ RENDER_STATE = (
 STARTUP_TIMEOUT_S = 120.0
 """How long the sidecar may take to start (import, GL context) before it counts as dead."""
 
+SIDECAR_NICENESS = 5
+"""How much lower the sidecar's scheduling priority is than the episode's (``os.nice``);
+in A/B pairs of office_25 runs it took about 5 % off the episode's wall time."""
+
 _FLUSH_CALLS = 512  # queued recorder calls that are sent without waiting for a camera tick
 _MAX_BACKLOG = 4096  # recorder calls the sidecar may hold back before it catches up
 
@@ -263,7 +267,9 @@ class SidecarSensing:
     def call(self, name: str, args: tuple, kwargs: dict) -> None:
         """Queue one recorder call. Array arguments are copied now, so that changes made
         to them before the call is sent do not reach it; other arguments must not be
-        changed in place after the call (the recording's are all fresh)."""
+        changed in place after the call (the recording's are all fresh). The sidecar
+        makes the call when it has time; an error it raises comes with a later reply,
+        at the latest when the recorder closes."""
         self._calls.append(_pack(name, args, kwargs))
         if len(self._calls) >= _FLUSH_CALLS:
             self._send(("calls", self._take_calls()))
@@ -374,6 +380,10 @@ def _serve(conn: Connection) -> None:
     until ``exit`` or the episode's end of the pipe closes."""
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, signal.SIG_IGN)  # the episode decides when to stop
+    with contextlib.suppress(OSError):
+        # Where both want a core, the episode's loop goes first: the sidecar has a
+        # camera period of slack, and its recording may wait.
+        os.nice(SIDECAR_NICENESS)
     recorder = None
     try:
         _, model_bytes, config, slots = conn.recv()

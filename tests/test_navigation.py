@@ -9,13 +9,18 @@ each entry point, then its whole coverage plan) without touching a wall or furni
 each leg within 1.3x its planned time; an obstacle unknown to the robot is seen,
 marked, replanned around (PathBlocked) and never touched; two robots pass through one
 door in opposite directions, or meet head-on in a corridor, without touching; a robot
-pushing against something it cannot see reports Stuck within the set time.
+pushing against something it cannot see reports Stuck within the set time. The
+navigator's bookkeeping: the turn guard changes the yaw rate by at most the angular
+acceleration limit per tick (and guards no stop); a coverage viewpoint whose replan
+fails is still swept; replans keep the goal near the one requested; planning to a goal
+tells "already there" from "unreachable".
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -24,7 +29,9 @@ import pytest
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.regions import build_tables
 from mjsearch.planning.wavefront import extract_path, is_prepared, simplify_path
+from mjsearch.robot import navigator
 from mjsearch.robot.avoidance import AvoidanceConfig, VectorFieldHistogram
+from mjsearch.robot.drive import body_twist
 from mjsearch.robot.follower import Command, FollowerConfig, Mode, PathFollower, Pose
 from mjsearch.robot.model import BASE_BODY, LASER_RANGE_M
 from mjsearch.robot.navigator import (
@@ -34,6 +41,7 @@ from mjsearch.robot.navigator import (
     NavigatorConfig,
     PathBlocked,
     Stuck,
+    Unreachable,
     link,
 )
 from mjsearch.robot.sensors import RangeSensors
@@ -349,11 +357,11 @@ def test_no_spin_next_to_a_wall_corner_the_sensors_miss(office, gap_m, turns):
     grid = GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3)
     nav = _navigator_on(office, grid)
     here = Pose(5.0 - gap_m, 5.0 + 0.0, 0.0)  # west of the jamb's top corner, facing east
-    spin = Command(0.03, -1.2)
-    out = nav._guard_turn(spin, here, 0.05)
-    assert (out == spin) is turns
+    instead = nav._guard_turn(here)
+    assert (instead is None) is turns
     if not turns:
-        assert out.omega == 0.0 and out.v <= 0.0  # backs off (or holds), never spins
+        v, omega = instead
+        assert omega == 0.0 and v <= 0.0  # backs off (or holds), never spins
 
 
 def test_one_robot_tours_every_region_without_contact_and_on_time(office):
@@ -548,3 +556,183 @@ def test_robot_against_an_unseen_obstacle_reports_stuck_in_time(office):
     sim.run(lambda _: False, 1.0)
     np.testing.assert_allclose(sim.data.ctrl[nav.actuators], 0.0, atol=1e-9)
     assert nav.follower.mode is Mode.IDLE
+
+
+# -- the navigator's bookkeeping: turn guard, replans, stand spots, plan outcomes ----------
+def _jamb_grid() -> GridMap:
+    """A 12 m x 16 m map with a wall end 0.3 m east of ``_navigator_on``'s robot (2.0,
+    5.3): too close to turn in place there, and unseen by its sensors (not in MuJoCo)."""
+    occupied = np.zeros((320, 240), dtype=bool)
+    occupied[:106, 46:48] = True  # x 2.3-2.4 m, y < 5.3 m
+    return GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3)
+
+
+def _sent(nav: Navigator) -> Command:
+    """The twist the navigator wrote to the wheels."""
+    return Command(*body_twist(*nav.data.ctrl[nav.actuators]))
+
+
+@pytest.mark.parametrize("task", [False, True], ids=["no task", "a goal behind"])
+def test_turn_guard_applies_the_acceleration_limit_once_per_tick(office, task):
+    # The robot still turns at 1 rad/s (the wrong way, with a task) where it has no
+    # room to: the guard holds the turn, at most max_angular_accel · dt less per tick.
+    nav = _navigator_on(office, _jamb_grid())
+    dt = 1.0 / CONTROL_HZ
+    nav.update(0.0)  # the first scans; data.time stays 0, so no more are due
+    omega = 1.0
+    if task:
+        nav.go_to(1.0, 5.8)  # behind on the left: the follower wants to turn left
+        omega = -1.0
+    nav.follower.command = Command(0.0, omega)
+    nav.update(dt)
+    cfg = nav.config.follower
+    step = cfg.max_angular_accel_radps2 * dt
+    sent = _sent(nav)
+    assert nav.busy is task
+    assert sent.omega == pytest.approx(omega - math.copysign(step, omega), abs=1e-9)
+    assert abs(sent.v) <= cfg.max_accel_mps2 * dt + 1e-9
+    if not task:
+        assert sent.v == 0.0  # no creeping without a task
+
+
+@dataclass(frozen=True)
+class _Viewpoint:
+    x: float
+    y: float
+    heading_start: float
+    sweep: float
+
+
+def _glide(nav: Navigator, ticks: int, at=None) -> list:
+    """Tick ``nav`` at the control rate, moving its robot kinematically (a unicycle under
+    the twist sent to the wheels; no physics) until its task ends; ``at(k)`` is called
+    before tick k. The events."""
+    model, data = nav.model, nav.data
+    adr = model.jnt_qposadr[model.joint("robot_0/base_free").id]
+    dt = 1.0 / CONTROL_HZ
+    events = []
+    for k in range(ticks):
+        if at is not None:
+            at(k)
+        events += nav.update()
+        sent, pose = _sent(nav), nav.pose
+        yaw = pose.yaw + sent.omega * dt
+        data.qpos[adr : adr + 2] = (
+            pose.x + sent.v * dt * math.cos(yaw),
+            pose.y + sent.v * dt * math.sin(yaw),
+        )
+        data.qpos[adr + 3 : adr + 7] = math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)
+        data.time += dt
+        mujoco.mj_forward(model, data)
+        if not nav.busy:
+            break
+    return events
+
+
+def _record_sweeps(follower: PathFollower) -> list[float]:
+    """The sweep angles (rad) ``follower`` completes, in order, from now on."""
+    started: list[float] = []
+    swept: list[float] = []
+    sweep, step = follower.sweep, follower.step
+
+    def record_sweep(start: float, angle: float) -> None:
+        started.append(angle)
+        sweep(start, angle)
+
+    def record_step(pose, dt, avoid=None):
+        sweeping = follower.mode is Mode.SWEEP
+        command = step(pose, dt, avoid)
+        if sweeping and follower.done:
+            swept.append(started[-1])
+        return command
+
+    follower.sweep, follower.step = record_sweep, record_step
+    return swept
+
+
+@pytest.mark.parametrize("when", ["on the way", "after giving way"])
+def test_coverage_sweeps_a_viewpoint_whose_replan_fails(office, when):
+    # Viewpoint A is in room_06 (one door), B in the corridor. A box the map does not
+    # show closes the door, seen by the robot on its way to A (the replan on the new
+    # mark fails), or while it waits for robot 1 in front of the door (the replan once
+    # robot 1 has gone fails). A's sweep is then done where the robot is; then B's.
+    world, grid = office
+    spec = world.spec()
+    attach_robot(spec, 0, 2.0, 5.3, 0.0)
+    peer = when == "after giving way"
+    if peer:
+        attach_robot(spec, 1, 3.0, 5.6, 0.0)  # where robot 0 would enter the door
+    _with_obstacle(spec, (30.0, 30.0), (0.7, 0.1))  # out of sight until moved
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    navs = [Navigator(model, data, f"robot_{k}/", grid) for k in range(1 + peer)]
+    link(navs)
+    nav = navs[0]
+    box = model.geom("obstacle/0").id
+    swept = _record_sweeps(nav.follower)
+    waited = []
+
+    def meanwhile(k: int) -> None:
+        if k == 3:  # the door closes: in the doorway, or just inside it (clear of robot 1)
+            model.geom_pos[box] = (3.0, 6.7 if peer else 6.25, 0.5)
+        waited.append(nav.waiting)
+        if peer and k == 20:  # robot 1 leaves, far down the corridor
+            qpos = model.jnt_qposadr[model.joint("robot_1/base_free").id]
+            data.qpos[qpos] = 14.0
+
+    a, b = _Viewpoint(3.0, 8.0, math.pi / 2, 1.0), _Viewpoint(5.0, 5.3, 0.0, -0.5)
+    nav.run_viewpoints([a, b])
+    events = _glide(nav, 600, meanwhile)
+    kinds = [type(e) for e in events]
+    assert kinds == ([] if peer else [PathBlocked]) + [Unreachable, CoverageDone], events
+    assert events[-2].goal == (a.x, a.y)
+    assert all(waited[1:21]) is peer
+    assert swept == [a.sweep, b.sweep]
+    assert math.dist(events[-1].position, (b.x, b.y)) < nav.config.viewpoint_tolerance_m
+
+
+def test_replans_keep_the_goal_within_stand_search_of_the_requested_one(office):
+    # The goal is next to a wall, so the robot drives to a spot with room to turn
+    # nearby. Each time something turns up on that spot, the replan picks a spot near
+    # the requested goal again, never one near the last spot.
+    occupied = np.zeros((320, 240), dtype=bool)
+    occupied[200:300, 40:42] = True  # a wall at x = 2.0-2.1 m, y = 10-15 m
+    nav = _navigator_on(office, GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3))
+    goal = (2.2, 13.0)
+    nav.update(0.0)  # the first scans (their marks are all within 5 m of y = 5.3)
+    nav.go_to(*goal)
+    assert nav.update(0.05) == []
+    reach = nav.config.stand_search_m + nav.prior.resolution
+    for k in range(3):
+        spot = nav.remaining_route()[-1]
+        assert 0.0 < math.dist(spot, goal) <= reach, k
+        r, c = nav.prior.world_to_cell(*spot)
+        nav.marks[r - 1 : r + 2, c - 1 : c + 2] = True  # a chair turns up on the spot
+        nav._grid_dirty = True
+        events: list = []
+        nav._replan(0.1 + 0.05 * k, nav.pose, tuple(spot), events)  # as a blocking mark does
+        assert [type(e) for e in events] == [PathBlocked] and nav.busy
+    assert math.dist(nav.remaining_route()[-1], goal) <= reach
+
+
+def test_plan_to_tells_already_there_from_unreachable(office):
+    occupied = np.zeros((320, 240), dtype=bool)
+    occupied[200:260, 100:160] = True
+    occupied[210:250, 110:150] = False  # a closed box: x 5.5-7.5 m, y 10.5-12.5 m inside
+    nav = _navigator_on(office, GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3))
+    pose, tolerance = nav.pose, nav.config.follower.goal_tolerance_m
+    events: list = []
+    there = nav._plan_to(pose.x + 0.05, pose.y, pose, 0.0, events, tolerance)
+    assert events == [] and nav.follower.done
+    shut = nav._plan_to(6.5, 11.5, pose, 0.0, events, tolerance)
+    assert [type(e) for e in events] == [Unreachable] and nav.follower.done
+    started = nav._plan_to(4.0, 7.0, pose, 0.0, events, tolerance)
+    assert len(events) == 1 and nav.follower.mode is Mode.PATH
+    assert len({there, shut, started}) == 3  # three outcomes, told apart
+    outcome = navigator.PlanOutcome
+    assert (there, shut, started) == (outcome.THERE, outcome.UNREACHABLE, outcome.STARTED)
+    # The callers: a go_to here arrives; one into the box is unreachable, not arrived.
+    for goal, kind in (((pose.x, pose.y), Arrived), ((6.5, 11.5), Unreachable)):
+        nav.go_to(*goal)
+        assert [type(e) for e in nav.update(0.0)] == [kind] and not nav.busy

@@ -13,7 +13,8 @@ The paper's robots ran Player's wavefront global planner with VFH local avoidanc
   line-of-sight waypoints; short hops (coverage viewpoints) first try a search that
   stops at a short detour's cost (or a window round start and goal). Goals are
   moved, if need be, to the nearest cell with room to turn in place
-  (``stand_clearance_m``), since every task may begin with a turn.
+  (``stand_clearance_m``), since every task may begin with a turn; a replan moves the
+  goal as requested again, never the spot it was moved to.
 - **Following** is :class:`mjsearch.robot.follower.PathFollower`, its speed and
   steering filtered by :class:`mjsearch.robot.avoidance.VectorFieldHistogram` over
   the laser and sonar returns that are not on the map (other robots, obstacles just
@@ -48,6 +49,7 @@ the physics rate. Units: metres, seconds, radians.
 
 from __future__ import annotations
 
+import enum
 import math
 import re
 from collections import deque
@@ -69,7 +71,7 @@ from mjsearch.planning.wavefront import (
     simplify_path,
 )
 from mjsearch.robot.avoidance import AvoidanceConfig, Steering, VectorFieldHistogram
-from mjsearch.robot.follower import Command, FollowerConfig, Mode, PathFollower, Pose
+from mjsearch.robot.follower import FollowerConfig, Mode, PathFollower, Pose
 from mjsearch.robot.model import BASE_BODY, ROBOT_RADIUS_M, WHEEL_ACTUATORS
 from mjsearch.robot.sensors import LaserConfig, RangeSensors, SonarConfig
 
@@ -129,7 +131,8 @@ class Stuck(NavEvent):
 
 @dataclass(frozen=True)
 class Unreachable(NavEvent):
-    """No path to ``goal`` on the robot's map (a go_to ends; coverage skips it)."""
+    """No path to ``goal`` (as requested) on the robot's map: a go_to ends; coverage
+    does that viewpoint's sweep where the robot is, and goes on."""
 
     goal: tuple[float, float] = (math.nan, math.nan)
 
@@ -201,6 +204,14 @@ class NavigatorConfig:
     creep_speed_mps: float = 0.1
 
 
+class PlanOutcome(enum.Enum):
+    """What :meth:`Navigator._plan_to` did with a goal."""
+
+    STARTED = "started"  # a path to it is being followed
+    THERE = "there"  # the robot is already within the tolerance: nothing to drive
+    UNREACHABLE = "unreachable"  # no path on the robot's map (Unreachable reported)
+
+
 @dataclass(frozen=True)
 class _Step:
     kind: str  # "go", "view" (go, unless already close) or "sweep"
@@ -260,7 +271,8 @@ class Navigator:
         self.peers: list[Navigator] = []
         self._steps: deque[_Step] = deque()
         self._job: str | None = None
-        self._goal: tuple[float, float] | None = None
+        self._goal: tuple[float, float] | None = None  # where it drives to stand
+        self._target: tuple[float, float] | None = None  # the goal as requested
         self._next_step_pending = False
         self._route = np.zeros((0, 2))
         self._unmapped_laser = np.zeros((0, 2))
@@ -344,7 +356,7 @@ class Navigator:
         """Drop the task; the wheels ramp down to a stop."""
         self._steps.clear()
         self._job = None
-        self._goal = None
+        self._goal = self._target = None
         self._route = np.zeros((0, 2))
         self.evading = self.waiting = False
         self._wait_since = None
@@ -379,6 +391,8 @@ class Navigator:
         if self._job is not None and self._goal is not None and self.peers:
             self._team(t, pose, events)
 
+        before = self.follower.command  # the last tick's: limits apply once from it
+        driving = self._job is not None and not self.waiting
         if self._job is None:
             command = self.follower.limit(0.0, 0.0, dt)
         elif self.waiting:
@@ -394,15 +408,21 @@ class Navigator:
                 self._advance(t, pose, events)
             else:
                 self._check_progress(t, pose, events)
-        if command.omega != 0.0 and abs(command.v) <= SPIN_RADIUS_M * abs(command.omega):
-            command = self._guard_turn(command, pose, dt)
+        # Only the follower's turns are guarded: a stop (no task, or waiting) is not.
+        tight = command.omega != 0.0 and abs(command.v) <= SPIN_RADIUS_M * abs(command.omega)
+        if driving and tight:
+            instead = self._guard_turn(pose)
+            if instead is not None:  # replaces the follower's command, limited once
+                self.follower.command = before
+                command = self.follower.limit(*instead, dt)
         self.data.ctrl[self.actuators] = command.wheel_rates()
         return events
 
     # -- task steps ------------------------------------------------------------------------
     def _advance(self, t: float, pose: Pose, events: list[NavEvent]) -> None:
         """Start the next step of the job, or finish the job."""
-        self._goal = None
+        self._goal = self._target = None
+        outcome = PlanOutcome.THERE  # no step left: the last one is done
         while self._steps:
             step = self._steps.popleft()
             if step.kind == "sweep":
@@ -412,34 +432,39 @@ class Navigator:
             tolerance = self.config.follower.goal_tolerance_m
             if step.kind == "view" and self._roomy(pose):
                 tolerance = self.config.viewpoint_tolerance_m
-            if self._plan_to(step.a, step.b, pose, t, events, tolerance):
+            outcome = self._plan_to(step.a, step.b, pose, t, events, tolerance)
+            if outcome is PlanOutcome.STARTED:
                 self._reset_progress(t, pose)
                 return
             if self._job == "go_to":
                 break
+            # Coverage: a viewpoint reached or unreachable is swept from here.
         xy = (pose.x, pose.y)
-        if self._job == "go_to" and not any(isinstance(e, Unreachable) for e in events):
-            events.append(Arrived(self.index, t, xy))
+        if self._job == "go_to":
+            if outcome is PlanOutcome.THERE:  # else Unreachable is reported
+                events.append(Arrived(self.index, t, xy))
         elif self._job == "coverage":
             events.append(CoverageDone(self.index, t, xy))
         self._job = None
 
-    def _plan_to(self, x: float, y: float, pose: Pose, t: float, events, tolerance: float) -> bool:
-        """Plan and start a path to (x, y); False when already within ``tolerance`` (m)
-        or unreachable."""
+    def _plan_to(
+        self, x: float, y: float, pose: Pose, t: float, events, tolerance: float
+    ) -> PlanOutcome:
+        """Plan and start a path to (x, y) (its stand spot); THERE when the robot is
+        already within ``tolerance`` (m), UNREACHABLE (reported) when there is no path."""
         grid = self.grid
         if math.hypot(x - pose.x, y - pose.y) < tolerance:
-            return False
+            return PlanOutcome.THERE
         goal = self._stand_spot(grid, x, y)
         if math.hypot(goal[0] - pose.x, goal[1] - pose.y) < tolerance:
-            return False
+            return PlanOutcome.THERE
         path = self._plan(grid, (pose.x, pose.y), goal)
         if path is None:
             events.append(Unreachable(self.index, t, (pose.x, pose.y), (x, y)))
-            return False
-        self._goal = goal
+            return PlanOutcome.UNREACHABLE
+        self._goal, self._target = goal, (x, y)
         self._follow(path)
-        return True
+        return PlanOutcome.STARTED
 
     def _follow(self, path: np.ndarray) -> None:
         """Make ``path`` the route to the goal and follow it."""
@@ -455,20 +480,25 @@ class Navigator:
         self._resume(t, pose, events)
 
     def _resume(self, t: float, pose: Pose, events: list[NavEvent]) -> None:
-        """Plan from here to the current step's goal again and follow that path."""
-        if self._goal is None:
+        """Plan from here to the current step's goal again and follow that path. The
+        stand spot is found again from the goal as requested (not from the last spot,
+        which would let it drift). If there is none, a go_to ends; coverage goes on
+        with the next step at once (the viewpoint's sweep, from here)."""
+        if self._goal is None or self._target is None:
             return
         grid = self.grid
-        goal = self._stand_spot(grid, *self._goal)
+        goal = self._stand_spot(grid, *self._target)
         path = self._plan(grid, (pose.x, pose.y), goal)
         if path is None:
-            events.append(Unreachable(self.index, t, (pose.x, pose.y), goal))
+            events.append(Unreachable(self.index, t, (pose.x, pose.y), self._target))
             if self._job == "go_to":
                 self.stop()
             else:
                 self.follower.stop()
-                self._goal = None
-                self._next_step_pending = True
+                self._route = np.zeros((0, 2))
+                self.evading = self.waiting = False
+                self._wait_since = None
+                self._advance(t, pose, events)
             return
         self._goal = goal
         self._follow(path)
@@ -674,26 +704,30 @@ class Navigator:
 
         return steer
 
-    def _guard_turn(self, command: Command, pose: Pose, dt: float) -> Command:
+    def _guard_turn(self, pose: Pose) -> tuple[float, float] | None:
         """A turn in place (or about as tight, ``SPIN_RADIUS_M``) sweeps the
         circumscribed radius. With another robot (an unmapped return) that close, hold
         still until it has moved; with a mapped one that close (after an avoidance
-        detour, or a corner cut), first creep straight away from it."""
+        detour, or a corner cut), first creep straight away from it.
+
+        Returns None when the turn may go on, else the twist ``(v, omega)`` (m/s,
+        rad/s) wanted instead, before the acceleration limits.
+        """
         here = np.array([pose.x, pose.y])
         if not self.avoidance.can_turn(self._unmapped_returns() - here):
-            return self.follower.limit(0.0, 0.0, dt)
+            return 0.0, 0.0
         mapped = np.vstack([self._mapped, self._mapped_sonar, self._walls_near(here)])
         if self.avoidance.can_turn(mapped - here):
-            return command
+            return None
         d = mapped - here
         nearest = d[int(np.argmin(np.einsum("ij,ij->i", d, d)))]
         in_front = math.cos(math.atan2(nearest[1], nearest[0]) - pose.yaw) > 0.0
         speed = self.config.creep_speed_mps
         if in_front and self._clear(self.sensors.sonar, REAR_SONARS):
-            return self.follower.limit(-speed, 0.0, dt)
+            return -speed, 0.0
         if not in_front and self._clear(self.sensors.laser, self._front_beams):
-            return self.follower.limit(speed, 0.0, dt)
-        return self.follower.limit(0.0, 0.0, dt)
+            return speed, 0.0
+        return 0.0, 0.0
 
     def _walls_near(self, here: np.ndarray) -> np.ndarray:
         """World xy (n, 2) of the map's obstacle cells within the turn clearance of

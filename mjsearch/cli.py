@@ -1,7 +1,8 @@
 """The ``mjsearch`` command line.
 
-Every user error (a broken world, a bad option, a missing file) prints one line
-``mjsearch: error: …`` to stderr and exits with status 2; tracebacks are for bugs.
+Every user error (a broken world, a bad option, a missing file, a configuration
+the world cannot hold) prints one line ``mjsearch: error: …`` to stderr and exits
+with status 2. Anything else is a bug: it keeps its traceback (exit status 1).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import mjsearch  # noqa: F401  (selects the EGL backend before MuJoCo loads GL)
 from mjsearch.gl import GLUnavailable, import_mujoco
 
 EXIT_USAGE = 2
+EXIT_FAILURE = 1
 
 
 class UserError(Exception):
@@ -98,6 +100,7 @@ def _world_info(args: argparse.Namespace) -> int:
 
     world = load_world(args.world)
     world.validate(n_robots=args.robots, robot_radius=_robot_radius())
+    _warn(world.lookalike_warnings())
     grid = world.grid(robot_radius=_robot_radius())
     masks = world.region_masks(grid)
     cell_area = grid.resolution**2
@@ -120,6 +123,7 @@ def _world_info(args: argparse.Namespace) -> int:
         "obstacles": len(world.obstacle_geoms),
         "unknown_obstacles": len(world.unknown_obstacle_geoms),
         "fixed_targets": [t.name for t in world.fixed_targets],
+        "target_lookalikes": [{"geom": g, "color": c} for g, c in world.lookalikes],
         "grid": {"shape": list(grid.shape), "resolution_m": grid.resolution},
         "validation": f"ok for {args.robots} robot(s)",
     }
@@ -134,8 +138,15 @@ def _world_info(args: argparse.Namespace) -> int:
         print(f"  {r['id']:<16}{r['area_m2']:>9.2f}{r['free_area_m2']:>11.2f}{r['prior']:>10.6f}")
     spawns = ", ".join(f"{s.index}: ({s.x:.2f}, {s.y:.2f})" for s in world.spawns)
     print(f"  spawns {spawns}")
+    looks = ", ".join(f"{g} ({c})" for g, c in world.lookalikes) or "none"
+    print(f"  geoms the detector takes for a target colour: {looks}")
     print(f"  validation: {report['validation']}")
     return 0
+
+
+def _warn(lines: Sequence[str]) -> None:
+    for line in lines:
+        print(f"mjsearch: warning: {line}", file=sys.stderr)
 
 
 def _world_render(args: argparse.Namespace) -> int:
@@ -178,32 +189,86 @@ def _default_out(config) -> Path:
     return LOGS_DIR / f"{stamp}_{world}_{config.strategy.name.lower()}_s{config.seed}"
 
 
-def _run(args: argparse.Namespace) -> int:
-    from mjsearch.planning.strategies import StrategyConfig
-    from mjsearch.sim.config import RunConfig
-    from mjsearch.sim.result import summary_line, write_result
+# ``mjsearch run`` option (argparse dest) → RunConfig field; "strategy.x" is nested.
+_RUN_FIELDS = {
+    "sim": "sim",
+    "world": "world",
+    "strategy": "strategy.name",
+    "robots": "robots",
+    "targets": "targets",
+    "seed": "seed",
+    "prior_variation": "prior_variation",
+    "k1": "strategy.k1",
+    "k2": "strategy.k2",
+    "k3": "strategy.k3",
+    "coordination": "strategy.coordination",
+    "horizon": "strategy.horizon",
+    "max_time": "max_time_s",
+    "camera_hz": "camera_hz",
+    "obstacles": "obstacles",
+    "video": "video",
+    "video_speed": "video_speed",
+    "record": "record",
+    "sidecar": "sidecar",
+}
 
+
+def _read_config_file(path: Path) -> dict:
+    """The run configuration in ``path``: a ``result.json`` (its ``config``) or a
+    bare configuration object."""
     try:
-        strategy = StrategyConfig(
-            name=args.strategy,
-            k1=args.k1,
-            k2=args.k2,
-            k3=args.k3,
-            coordination=args.coordination,
-            horizon=args.horizon,
-        )
-        config = RunConfig(
-            world=args.world,
-            sim=args.sim,
-            robots=args.robots,
-            targets=args.targets,
-            seed=args.seed,
-            prior_variation=args.prior_variation,
-            strategy=strategy,
-            max_time_s=args.max_time,
-        )
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise UserError(f"--config {path}: no such file; give a result.json") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UserError(f"--config {path}: cannot read it ({exc})") from None
+    except json.JSONDecodeError as exc:
+        raise UserError(f"--config {path}: not JSON ({exc})") from None
+    if isinstance(data, dict) and "schema" in data and "config" in data:
+        data = data["config"]
+    if not isinstance(data, dict):
+        raise UserError(f"--config {path}: a configuration is a JSON object")
+    return data
+
+
+def run_config_from_args(args: argparse.Namespace):
+    """The ``RunConfig`` of ``mjsearch run``: the ``--config`` file (if any), then
+    every option given on the command line over it, then the defaults.
+
+    Raises:
+        UserError: the file or an option is not valid (one line).
+    """
+    from mjsearch.sim.config import ConfigError, RunConfig
+
+    data = _read_config_file(args.config) if args.config else {}
+    where = f"--config {args.config}: " if args.config else ""
+    strategy = data.get("strategy", {})
+    if not isinstance(strategy, dict):
+        raise UserError(f"{where}strategy must be an object of strategy fields")
+    strategy = dict(strategy)
+    for dest, name in _RUN_FIELDS.items():
+        value = getattr(args, dest)
+        if value is None:
+            continue
+        if name.startswith("strategy."):
+            strategy[name.removeprefix("strategy.")] = value
+        else:
+            data[name] = value
+    if args.camera_size is not None:
+        data["camera_width"], data["camera_height"] = args.camera_size
+    data["strategy"] = strategy
+    try:
+        return RunConfig.from_dict(data)
+    except ConfigError as exc:
+        raise UserError(f"{where}{exc}") from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    from mjsearch.sim.result import summary_line, write_result
+    from mjsearch.world.semantics import load_world
+
+    config = run_config_from_args(args)
+    _warn(load_world(config.world).lookalike_warnings())
     out = args.out or _default_out(config)
     if config.sim == "graph":
         from mjsearch.sim.runner import run_graph
@@ -214,28 +279,10 @@ def _run(args: argparse.Namespace) -> int:
         print(f"wrote {path}")
         return 0
     from mjsearch.gl import check_gl
-    from mjsearch.perception.camera import CameraConfig
-    from mjsearch.sim.episode import EpisodeOptions
-    from mjsearch.sim.full_run import Outputs, run_full
-    from mjsearch.sim.sensing import SensingError
+    from mjsearch.sim.full_run import run_full
 
     check_gl()
-    try:
-        width, height = args.camera_size
-        camera = CameraConfig(width=width, height=height, rate_hz=args.camera_hz)
-        options = EpisodeOptions(camera=camera, obstacles=args.obstacles, sidecar=args.sidecar)
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
-    outputs = Outputs(
-        record=args.record,
-        video=args.video,
-        video_speed=args.video_speed,
-        progress=sys.stderr.isatty(),
-    )
-    try:
-        result = run_full(config, options, outputs, out)
-    except (ValueError, SensingError) as exc:  # e.g. too many targets for the world
-        raise UserError(str(exc)) from None
+    result = run_full(config, out, progress=sys.stderr.isatty())
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
     print(f"wrote {out}/ ({files})")
@@ -287,83 +334,106 @@ def build_parser() -> argparse.ArgumentParser:
     build.add_argument("--out", type=Path, default=WORLDS_DIR, help="folder (default worlds/)")
     build.set_defaults(func=_world_build)
     from mjsearch.planning.dpe import COORDINATIONS
+    from mjsearch.sim.config import RunConfig
 
-    run = sub.add_parser("run", help="simulate one search and write its result")
+    d = RunConfig()  # the one source of every default
+    run = sub.add_parser(
+        "run",
+        help="simulate one search and write its result",
+        description="Options left out take their value from --config, else the default.",
+    )
+    run.add_argument(
+        "--config",
+        type=Path,
+        metavar="FILE",
+        help="re-run the configuration of a result.json (or a config JSON); "
+        "options given as well override it",
+    )
     run.add_argument(
         "--sim",
         choices=["graph", "full"],
-        default="full",
-        help="graph: region-level durations (fast); full: MuJoCo",
+        help=f"graph: region-level durations (fast); full: MuJoCo (default {d.sim})",
     )
-    run.add_argument("--world", default="office_25", help="MJCF path or bundled world name")
+    run.add_argument("--world", help=f"MJCF path or bundled world name (default {d.world})")
     run.add_argument(
         "--strategy",
         type=str.upper,
         choices=["RS", "PB", "DPE"],
-        default="DPE",
-        help="region choice: random, highest probability or DPE",
+        help=f"region choice: random, highest probability or DPE (default {d.strategy.name})",
     )
-    run.add_argument("--robots", type=positive_int, default=2, help="team size")
-    run.add_argument("--targets", type=positive_int, default=3, help="number of targets")
-    run.add_argument("--seed", type=int, default=0, help="seed of the run's generator")
+    run.add_argument("--robots", type=positive_int, help=f"team size (default {d.robots})")
+    run.add_argument(
+        "--targets", type=positive_int, help=f"number of targets (default {d.targets})"
+    )
+    run.add_argument(
+        "--seed", type=non_negative_int, help=f"seed of the run's generator (default {d.seed})"
+    )
     run.add_argument(
         "--prior-variation",
         type=variation,
-        default=0.0,
-        help="v in [0, 1): truth = prior x (1 + U(-v, v)), normalised",
+        help="v in [0, 1): truth = prior x (1 + U(-v, v)), normalised "
+        f"(default {d.prior_variation})",
     )
-    run.add_argument("--k1", type=non_negative_float, default=1.0, help="DPE travel-time gain")
-    run.add_argument("--k2", type=non_negative_float, default=1.0, help="DPE coverage-time gain")
-    run.add_argument("--k3", type=non_negative_float, default=0.5, help="DPE coordination gain")
+    run.add_argument(
+        "--k1", type=non_negative_float, help=f"DPE travel-time gain (default {d.strategy.k1})"
+    )
+    run.add_argument(
+        "--k2", type=non_negative_float, help=f"DPE coverage-time gain (default {d.strategy.k2})"
+    )
+    run.add_argument(
+        "--k3", type=non_negative_float, help=f"DPE coordination gain (default {d.strategy.k3})"
+    )
     run.add_argument(
         "--coordination",
         choices=COORDINATIONS,
-        default="paper",
-        help="DPE coordination factor h (4.4); for RS and PB, closer/exclusive is our "
-        "variant that leaves regions other robots have chosen (paper/none: SEARCH_SPEC)",
+        help="paper: RS/PB choose from regions no other robot has chosen, DPE's factor h "
+        "as printed; none: RS/PB from all eligible regions, DPE h = 1; closer, exclusive: "
+        f"see README (default {d.strategy.coordination})",
     )
-    run.add_argument("--horizon", type=positive_int, default=1, help="DPE look-ahead depth")
+    run.add_argument(
+        "--horizon",
+        type=positive_int,
+        help=f"DPE look-ahead depth; J is the full equation (default {d.strategy.horizon})",
+    )
     run.add_argument(
         "--max-time",
-        type=non_negative_float,
-        default=3600.0,
-        help="sim-time limit, s (then the run is timed out)",
+        type=positive_float,
+        help=f"sim-time limit, s (then the run is timed out; default {d.max_time_s:g})",
     )
     run.add_argument("--out", type=Path, help="output folder (default logs/<time>_<world>_...)")
     full = run.add_argument_group("full run (--sim full)")
-    full.add_argument("--camera-hz", type=positive_float, default=5.0, help="camera rate, Hz")
+    full.add_argument(
+        "--camera-hz", type=positive_float, help=f"camera rate, Hz (default {d.camera_hz:g})"
+    )
     full.add_argument(
         "--camera-size",
         type=image_size,
-        default=(320, 240),
         metavar="WxH",
-        help="camera image size, pixels (default 320x240)",
+        help=f"camera image size, pixels (default {d.camera_width}x{d.camera_height})",
     )
     full.add_argument(
         "--obstacles",
         type=non_negative_int,
-        default=0,
-        help="boxes placed at random, unknown to the robots' map",
+        help=f"boxes placed at random, unknown to the robots' map (default {d.obstacles})",
     )
     full.add_argument(
         "--video",
         action=argparse.BooleanOptionalAction,
-        default=True,
         help="write video.mp4 (default on)",
     )
     full.add_argument(
-        "--video-speed", type=positive_float, default=10.0, help="video speed-up over sim time"
+        "--video-speed",
+        type=positive_float,
+        help=f"video speed-up over sim time (default {d.video_speed:g})",
     )
     full.add_argument(
         "--record",
         action=argparse.BooleanOptionalAction,
-        default=True,
         help="write run.mcap (default on; --no-record to skip)",
     )
     full.add_argument(
         "--sidecar",
         action=argparse.BooleanOptionalAction,
-        default=True,
         help="render, detect and record in a second process beside the physics "
         "(default on; --no-sidecar: all in one process, same result)",
     )
@@ -385,15 +455,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         import_mujoco()  # a broken MUJOCO_GL fails here, with its one-line fix
+        from mjsearch.sim.config import ConfigError
+        from mjsearch.sim.sensing import SensingError
         from mjsearch.world.errors import WorldError
     except GLUnavailable as exc:
         print(f"mjsearch: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     try:
         return args.func(args)
-    except (WorldError, UserError, GLUnavailable) as exc:
+    except (WorldError, ConfigError, UserError, GLUnavailable) as exc:
         print(f"mjsearch: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except SensingError as exc:  # the machine's rendering failed: not a usage error
+        print(f"mjsearch: error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         print("mjsearch: interrupted", file=sys.stderr)
         return 130

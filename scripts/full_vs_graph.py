@@ -22,8 +22,7 @@ import numpy as np
 import mjsearch  # noqa: F401  (EGL before MuJoCo)
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import EpisodeOptions
-from mjsearch.sim.full_run import Outputs, run_full
+from mjsearch.sim.full_run import run_full
 from mjsearch.sim.runner import run_graph
 
 
@@ -44,14 +43,11 @@ def main(argv: list[str] | None = None) -> int:
                     seed=seed,
                     max_time_s=args.max_time,
                     strategy=StrategyConfig(name=name),
+                    record=False,
+                    video=False,
                 )
-                graph = run_graph(config)
-                full = run_full(
-                    dataclasses.replace(config, sim="full"),
-                    EpisodeOptions(),
-                    Outputs(record=False, video=False, progress=False),
-                    Path(tmp) / f"{name}_{seed}",
-                )
+                graph = run_graph(dataclasses.replace(config, sim="graph"))
+                full = run_full(config, Path(tmp) / f"{name}_{seed}")
                 rows.append(
                     {
                         "strategy": name,

@@ -64,7 +64,7 @@ def test_start_decisions_in_robot_order_see_earlier_ones():
 
 
 def test_pb_both_chase_then_redirect_on_entry():
-    c = coord("PB")
+    c = coord("PB", coordination="none")  # the literal reading: both chase region 0
     assert c.handle(ev(E.START, 0.0), T) == {0: 0, 1: 0}
     # robot 1 enters region 0 first → busy; robot 0's choice is ineligible → re-decides
     changed = c.handle(ev(E.ENTERED, 5.0, robot=1, region=0), T)
@@ -106,7 +106,7 @@ def test_cover_updates_map_and_resets_when_all_covered():
 def test_all_targets_found_ends_search():
     c = coord("PB")
     c.handle(ev(E.START, 0.0), T)
-    c.handle(ev(E.ENTERED, 5.0, robot=1, region=0), T)
+    c.handle(ev(E.ENTERED, 5.0, robot=1, region=c.decision(1)), T)
     c.handle(ev(E.TARGET_FOUND, 7.0, robot=1, target=1, region=0), T)
     c.handle(ev(E.TARGET_FOUND, 8.0, robot=1, target=1, region=0), T)  # seen again: ignored
     assert not c.done and c.targets_found == 1
@@ -127,7 +127,7 @@ def test_time_limit_is_a_timeout_not_a_success():
 
 
 def test_failure_releases_region_and_all_failed():
-    c = coord("PB")
+    c = coord("PB", coordination="none")
     c.handle(ev(E.START, 0.0), T)
     c.handle(ev(E.ENTERED, 5.0, robot=1, region=0), T)  # robot 0 → region 1
     changed = c.handle(ev(E.ROBOT_FAILED, 6.0, robot=1), T)
@@ -291,3 +291,28 @@ def test_end_and_result_header():
     res = c.result()
     assert res["outcome"] == "stalled" and res["end_time"] == 5.0 and res["search_time"] is None
     assert res["strategy"]["name"] == "RS" and res["final_map"] == P
+
+
+@pytest.mark.parametrize("name", ["RS", "PB"])
+def test_two_free_rs_pb_robots_at_the_start_choose_different_regions(name):
+    # SEARCH_SPEC "Eligible regions": robot 1 chooses from E_i, which leaves out
+    # robot 0's decision of this same event. Under "none" (the literal reading),
+    # two PB robots both head for the most likely region.
+    for seed in range(20):
+        c = coord(name)
+        c.rng = np.random.default_rng(seed)
+        c.handle(ev(E.START, 0.0), T)
+        assert c.decision(0) != c.decision(1)
+    literal = coord("PB", coordination="none")
+    literal.handle(ev(E.START, 0.0), T)
+    assert literal.decision(0) == literal.decision(1) == 0
+
+
+def test_fallbacks_are_recorded():
+    # One region left with p > 0 and two robots: the second falls back to E (RS,
+    # PB). DPE's U = g at p = 1 carries no coordination factor: no fallback there.
+    for name, flags in (("PB", [False, True]), ("RS", [False, True]), ("DPE", [False, False])):
+        c = coord(name, prior=[1.0, 0.0, 0.0], coordination="exclusive")
+        c.handle(ev(E.START, 0.0), T)
+        assert c.decision(0) == c.decision(1) == 0
+        assert [d["fallback"] for d in c.result()["decisions"]] == flags

@@ -222,7 +222,7 @@ def test_busy_robot_without_region_raises():
 def test_huge_horizon_is_refused():
     j = 40
     p = np.full(j, 1 / j)
-    with pytest.raises(ValueError, match="smaller horizon"):
+    with pytest.raises(ValueError, match="use a horizon of at most 5"):
         dpe_utilities(p, np.ones((1, j)), np.ones(j), np.ones((j, j)), 0, [-1], [False], horizon=j)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -16,24 +17,26 @@ import numpy as np
 import pytest
 
 from mjsearch.cli import main
-from mjsearch.perception.camera import CameraConfig
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.record import readback
 from mjsearch.record.mcap_recorder import DEFAULT_EPOCH_NS
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import Episode, EpisodeOptions
-from mjsearch.sim.full_run import Outputs, run_full
+from mjsearch.sim.coordinator import EventKind
+from mjsearch.sim.episode import Episode
+from mjsearch.sim.full_run import run_full
 from mjsearch.sim.result import WALL_CLOCK_FIELDS
 
 DATA = Path(__file__).parent / "data"
-CONFIG = RunConfig(world="office_06", sim="full", robots=2, targets=3, seed=3, max_time_s=600)
+CONFIG = RunConfig(
+    world="office_06", sim="full", robots=2, targets=3, seed=3, max_time_s=600, video_speed=10.0
+)
 SPEED = 10.0
 
 
 @pytest.fixture(scope="module")
 def office_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("office_06")
-    result = run_full(CONFIG, EpisodeOptions(), Outputs(video_speed=SPEED, progress=False), out)
+    result = run_full(CONFIG, out)
     return out, result
 
 
@@ -62,10 +65,10 @@ def test_the_run_world_reopens_in_mujoco(office_run):
 
 
 def test_hand_written_world_run_finds_every_target(tmp_path):
-    config = RunConfig(world=str(DATA / "hand_three_rooms.xml"), sim="full", seed=1, max_time_s=600)
-    result = run_full(
-        config, EpisodeOptions(), Outputs(record=False, video=False, progress=False), tmp_path
+    config = RunConfig(
+        world=str(DATA / "hand_three_rooms.xml"), seed=1, max_time_s=600, record=False, video=False
     )
+    result = run_full(config, tmp_path)
     assert result["all_found"], result["outcome"]
     assert {t["region"] for t in result["targets"]} <= {
         "hall",
@@ -77,10 +80,12 @@ def test_hand_written_world_run_finds_every_target(tmp_path):
 
 def test_same_seed_same_result_without_recording(office_run, tmp_path):
     _, recorded = office_run
-    again = run_full(
-        CONFIG, EpisodeOptions(), Outputs(record=False, video=False, progress=False), tmp_path
-    )
-    assert without_wall_clock(again) == without_wall_clock(recorded)
+    quiet = dataclasses.replace(CONFIG, record=False, video=False)
+    again = run_full(quiet, tmp_path)
+    assert {**without_wall_clock(again), "config": None} == {
+        **without_wall_clock(recorded),
+        "config": None,
+    }
 
 
 @pytest.fixture(scope="module")
@@ -156,10 +161,17 @@ def test_video_is_h264_at_the_speed_up_and_not_blank(office_run, tmp_path, sourc
 
 def test_obstacles_unknown_to_the_robots_are_placed(tmp_path):
     config = RunConfig(
-        world="office_06", sim="full", seed=2, max_time_s=600, strategy=StrategyConfig(name="PB")
+        world="office_06",
+        seed=2,
+        max_time_s=600,
+        strategy=StrategyConfig(name="PB"),
+        obstacles=2,
+        camera_width=160,
+        camera_height=120,
+        record=False,
+        video=False,
     )
-    options = EpisodeOptions(obstacles=2, camera=CameraConfig(width=160, height=120))
-    result = run_full(config, options, Outputs(record=False, video=False, progress=False), tmp_path)
+    result = run_full(config, tmp_path)
     assert len(result["full"]["obstacles"]) == 2
     model = mujoco.MjModel.from_xml_path(str(tmp_path / "world.xml"))
     assert model.geom("obstacle/0").id >= 0 and model.geom("obstacle/1").id >= 0
@@ -170,10 +182,10 @@ def test_three_robots_do_not_wait_for_each_other_forever(tmp_path):
     # office_25, 3 robots, seed 3: a covering robot's next hop passed 0.55-0.7 m from
     # a lower-priority robot, which blocked it as a disc but did not count itself in
     # the way; both waited until they were declared failed.
-    config = RunConfig(world="office_25", sim="full", seed=3, robots=3, max_time_s=900)
-    result = run_full(
-        config, EpisodeOptions(), Outputs(record=False, video=False, progress=False), tmp_path
+    config = RunConfig(
+        world="office_25", seed=3, robots=3, max_time_s=900, record=False, video=False
     )
+    result = run_full(config, tmp_path)
     failed = [e for e in result["events"] if e["kind"] == "robot_failed"]
     assert result["all_found"] and not failed, (result["outcome"], failed)
     assert result["collisions"] == 0
@@ -217,8 +229,8 @@ def test_interrupted_run_keeps_what_it_recorded(tmp_path):
 def test_touches_are_counted_once_each():
     """A robot touching another counts once per touching geom pair, not once per tick
     in contact; a new touch after they part counts again."""
-    config = RunConfig(world="office_06", sim="full", seed=0)
-    episode = Episode(config, EpisodeOptions(sidecar=False))
+    config = RunConfig(world="office_06", seed=0, sidecar=False)
+    episode = Episode(config)
     try:
         model, data = episode.model, episode.data
         qadr = model.jnt_qposadr[model.body_jntadr[episode.navigators[1].body]]
@@ -236,5 +248,61 @@ def test_touches_are_counted_once_each():
         assert place(close + [0.01, 0.0]) == first  # still the same touch
         assert place(apart) == first
         assert place(close) == 2 * first
+    finally:
+        episode.close()
+
+
+def test_a_touch_shorter_than_a_control_period_is_counted():
+    """Touches are counted at every physics step, not once per control tick: a
+    robot that grazes another and leaves within one control period (50 ms)
+    counts once."""
+    config = RunConfig(world="office_06", seed=0, sidecar=False)
+    episode = Episode(config)
+    try:
+        model, data = episode.model, episode.data
+        body = episode.navigators[1].body
+        qadr = model.jnt_qposadr[model.body_jntadr[body]]
+        dadr = model.jnt_dofadr[model.body_jntadr[body]]
+        data.qpos[qadr : qadr + 2] = data.qpos[:2] + [0.3, 0.0]  # touching robot_0
+        data.qvel[dadr] = 3.0  # and leaving it at 3 m/s along +x
+        mujoco.mj_forward(model, data)
+        assert episode.substeps * model.opt.timestep <= 0.05
+        episode._step()
+        assert episode.collisions > 0
+        mujoco.mj_forward(model, data)  # the contacts of the state the period ended in
+        geoms = data.contact.geom[: data.ncon]
+        assert not episode._counts[geoms[:, 0], geoms[:, 1]].any()  # the touch is over
+    finally:
+        episode.close()
+
+
+def test_a_robot_beside_a_wall_gets_travel_times_and_a_decision():
+    """A robot whose centre stands in its map's C-space band (open floor within the
+    robot radius of a wall) is timed from the nearest free cell, on the world's
+    tables and on its own map after a replan, so it always gets a decision."""
+    config = RunConfig(world="office_06", seed=0, sidecar=False)
+    episode = Episode(config)
+    try:
+        model, data = episode.model, episode.data
+        grid = episode.search.grid
+        navigator = episode.navigators[1]
+        qadr = model.jnt_qposadr[model.body_jntadr[navigator.body]]
+        x, y = data.qpos[qadr : qadr + 2]
+        # Walk from the spawn until the robot's cell is in the band (blocked, but
+        # with free floor within a few cells).
+        for step in range(1, 200):
+            px, py = x + 0.05 * step, y
+            row, col = grid.world_to_cell(px, py)
+            if grid.blocked[row, col]:
+                break
+        assert grid.blocked[row, col] and grid.nearest_free(px, py, 0.5) is not None
+        data.qpos[qadr : qadr + 2] = px, py
+        mujoco.mj_forward(model, data)
+        for replans in (0, 1):
+            navigator.replans = replans
+            travel = episode.travel()
+            assert np.isfinite(travel[1]).all(), replans
+        episode._event(EventKind.START)
+        assert episode.coordinator.decision(1) is not None
     finally:
         episode.close()

@@ -238,16 +238,18 @@ def _mean_search_times(o, coordination: str) -> dict[str, float]:
     return means
 
 
-def test_strategy_ranking_on_synthetic_office():
-    # 25 regions, 2 robots, 3 targets. SEARCH_SPEC's PB lets both robots chase the
-    # same region, which costs it more than RS loses by ignoring the prior.
-    means = _mean_search_times(synthetic_office(25), "paper")
+def test_literal_reading_lets_two_pb_robots_chase_one_region():
+    # 25 regions, 2 robots, 3 targets. Under "none" (RS and PB choose from E), both
+    # PB robots head for the same region, which costs PB more than RS loses by
+    # ignoring the prior.
+    means = _mean_search_times(synthetic_office(25), "none")
     assert means["DPE"] < means["RS"] < means["PB"]
 
 
-def test_paper_ranking_when_no_robot_heads_for_a_chosen_region():
-    # The "exclusive" variant for all three: each robot leaves regions others have chosen.
-    means = _mean_search_times(synthetic_office(25), "exclusive")
+@pytest.mark.parametrize("coordination", ["paper", "exclusive"])
+def test_paper_ranking_when_rs_and_pb_choose_from_e_i(coordination):
+    # SEARCH_SPEC's default: RS and PB leave regions others have chosen.
+    means = _mean_search_times(synthetic_office(25), coordination)
     assert means["DPE"] < means["PB"] < means["RS"]
 
 

@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from mjsearch.planning.grid import GridMap
+from mjsearch.planning.wavefront import distance_field
 from mjsearch.world.rasterize import grid_from_footprints, rasterize
 from mjsearch.world.semantics import load_world
 
@@ -105,3 +106,41 @@ def test_office_grid_has_walls_and_reachable_regions():
         if name.startswith("wall/"):
             x, y = world.model.geom_pos[g][:2]
             assert grid.occupied[grid.world_to_cell(x, y)], name
+
+
+def test_cells_touching_only_at_a_corner_are_not_connected():
+    """The planner never cuts a corner, so neither does reachability."""
+    occ = np.ones((6, 6), bool)
+    occ[2, 2] = occ[3, 3] = False
+    grid = GridMap((0.0, 0.0), 0.1, occ)
+    assert grid.free[2, 2] and grid.free[3, 3]
+    assert not grid.reachable_from([(2, 2)])[3, 3]
+    assert grid.reachable_from([(2, 2)]).sum() == 1
+    assert grid.reachable_from([(2, 2), (3, 3)]).sum() == 2
+    assert np.isinf(distance_field(grid.free, (2, 2), 0.1)[3, 3])
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_reachability_is_where_the_wavefront_is_finite(seed):
+    rng = np.random.default_rng(seed)
+    grid = GridMap((0.0, 0.0), 0.1, rng.random((40, 50)) < 0.4)
+    free = np.argwhere(grid.free)
+    for r, c in free[rng.choice(len(free), 5, replace=False)]:
+        field = distance_field(grid.free, (r, c), 0.1)
+        np.testing.assert_array_equal(grid.reachable_from([(r, c)]), np.isfinite(field))
+        assert grid.components[r, c] > 0
+    assert not grid.reachable_from([(-1, 0), (0, 10**6)]).any(), "off-map seeds reach nothing"
+
+
+def test_nearest_free_cell_of_a_point_in_the_band():
+    occ = np.zeros((40, 40), bool)
+    occ[:, 20] = True  # a wall at x ∈ [2.0, 2.1)
+    grid = GridMap((0.0, 0.0), 0.1, occ, inflation_radius=0.32)
+    assert grid.nearest_free(1.03, 1.0, 0.5) == (10, 10), "a free cell is its own"
+    # 0.25 m from the wall: blocked; the nearest free cell is at x = 1.65, same row.
+    row, col = grid.world_to_cell(1.8, 1.04)
+    assert grid.blocked[row, col] and not grid.occupied[row, col]
+    assert grid.nearest_free(1.8, 1.04, 0.5) == (10, 16)
+    assert grid.nearest_free(2.3, 1.04, 0.5) == (10, 24), "on the side of the wall it is on"
+    assert grid.nearest_free(1.8, 1.04, 0.1) is None, "nothing within the radius"
+    assert grid.nearest_free(-5.0, 1.0, 0.5) is None, "far off the map"

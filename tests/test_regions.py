@@ -8,6 +8,7 @@ import networkx as nx
 import numpy as np
 import pytest
 
+from mjsearch.planning.grid import GridMap
 from mjsearch.planning.regions import ViewModel, build_tables, floor_cells, region_graph
 from mjsearch.planning.wavefront import distance_field
 from mjsearch.robot.model import ROBOT_RADIUS_M
@@ -131,3 +132,53 @@ def test_region_graph_of_the_hand_written_world(hand_world):
     assert list(graph.edges) == [("hall", "side")]
     x, y = graph.edges["hall", "side"]["door"]
     assert x == pytest.approx(4.0, abs=0.1) and y == pytest.approx(2.5, abs=0.1)
+
+
+def small_tables():
+    """A 4 m × 3 m room (walls 0.1 m, a 0.8 m pillar block) with two regions."""
+    occ = np.zeros((30, 40), bool)
+    occ[:1, :] = occ[-1:, :] = occ[:, :1] = occ[:, -1:] = True
+    occ[10:18, 24:32] = True  # x ∈ [2.4, 3.2), y ∈ [1.0, 1.8)
+    grid = GridMap((0.0, 0.0), 0.1, occ, inflation_radius=ROBOT_RADIUS_M)
+    boxes = [[(0.0, 0.0, 2.0, 3.0)], [(2.0, 0.0, 4.0, 3.0)]]
+    return build_tables(grid, ("west", "east"), boxes, (1.0, 1.5), None, VIEW)
+
+
+def test_travel_from_a_point_in_the_c_space_band_starts_at_the_nearest_free_cell():
+    tables = small_tables()
+    grid, speed = tables.grid, VIEW.speed_mps
+    # On a free cell: the distance field there, as before.
+    cell = grid.world_to_cell(1.02, 1.47)
+    assert grid.free[cell]
+    np.testing.assert_array_equal(
+        tables.travel_from(1.02, 1.47), tables.entry_fields[:, cell[0], cell[1]] / speed
+    )
+    # Open floor 0.2 m from a wall and from the pillar: blocked for planning.
+    xs, ys = grid.cell_centres()
+    for x, y in [(1.5, 0.3), (2.23, 1.41), (0.28, 2.77)]:
+        cell = grid.world_to_cell(x, y)
+        assert grid.blocked[cell] and not grid.occupied[cell], (x, y)
+        d = np.hypot(xs[None, :] - x, ys[:, None] - y)
+        d[grid.blocked] = np.inf
+        r, c = np.unravel_index(np.argmin(d), d.shape)
+        expected = (tables.entry_fields[:, r, c] + d[r, c]) / speed
+        travel = tables.travel_from(x, y)
+        assert np.isfinite(travel).all(), (x, y)
+        np.testing.assert_allclose(travel, expected, rtol=1e-12)
+    # Deep inside the pillar, more than 0.5 m from any free cell: cut off.
+    assert np.isinf(tables.travel_from(2.8, 1.4)).all()
+    assert np.isinf(tables.travel_from(-100.0, -100.0)).all()
+
+
+def test_a_robot_beside_an_office_wall_is_timed_to_every_region():
+    world = load_world("office_10")
+    tables = tables_of(world)
+    s = world.spawns[0]
+    grid = tables.grid
+    # Walk from the spawn towards the corridor wall until the centre is in the band.
+    y = s.y
+    while grid.free[grid.world_to_cell(s.x, y)]:
+        y += 0.01
+    y += 0.03
+    assert not grid.occupied[grid.world_to_cell(s.x, y)]
+    assert np.isfinite(tables.travel_from(s.x, y)).all()

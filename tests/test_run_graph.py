@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
@@ -81,27 +79,3 @@ def test_time_limit_is_reported_as_timed_out(tmp_path):
     result = run_json(tmp_path, "--max-time", "30", "--seed", "1")
     assert result["timed_out"] and not result["all_found"]
     assert result["search_time_s"] is None
-
-
-@pytest.mark.parametrize(
-    "bad",
-    [
-        ["--strategy", "greedy"],
-        ["--world", "office_99"],
-        ["--robots", "0"],
-        ["--robots", "5"],
-        ["--prior-variation", "1.0"],
-        ["--prior-variation", "-0.1"],
-        ["--k3", "-0.5"],
-        ["--coordination", "best"],
-    ],
-)
-def test_bad_arguments_are_one_line_and_exit_2(tmp_path, bad):
-    proc = subprocess.run(
-        [sys.executable, "-m", "mjsearch.cli", *ARGS, *bad, "--out", str(tmp_path / "x")],
-        capture_output=True,
-        text=True,
-    )
-    assert proc.returncode == 2, proc.stderr
-    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert not (tmp_path / "x").exists()

@@ -1,7 +1,14 @@
 """Cameras, detection and recorder in this process or in the sidecar: same frames, same
-run, errors that reach the episode, and a recording that survives the episode's death."""
+run, errors that reach the episode, a recording that survives the episode's death, a
+hung sidecar that is killed, and closing that keeps the error that caused it."""
 
 from __future__ import annotations
+
+import dataclasses
+import os
+import signal
+import threading
+import time
 
 import mujoco
 import numpy as np
@@ -9,11 +16,18 @@ import pytest
 
 from mjsearch.perception.camera import Camera, CameraConfig, RendererPool
 from mjsearch.record import readback
+from mjsearch.sim import sensing as sensing_module
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import Episode, EpisodeOptions
-from mjsearch.sim.full_run import Outputs, run_full
+from mjsearch.sim.episode import Episode
+from mjsearch.sim.full_run import run_full
 from mjsearch.sim.result import WALL_CLOCK_FIELDS
-from mjsearch.sim.sensing import InlineSensing, SidecarSensing, render_state, set_render_state
+from mjsearch.sim.sensing import (
+    InlineSensing,
+    SensingError,
+    SidecarSensing,
+    render_state,
+    set_render_state,
+)
 
 SMALL = CameraConfig(width=64, height=48)
 SCENE = """
@@ -34,6 +48,34 @@ SCENE = """
 
 def _recorder_args(path) -> dict:
     return {"path": path, "config": {"test": True}, "n_robots": 1, "world_xml": SCENE}
+
+
+def _within(seconds: float, step):
+    """``step()``'s value, run in a thread: the test fails (does not hang) if it takes
+    longer than ``seconds``; what it raises is raised here."""
+    outcome: dict = {}
+
+    def run() -> None:
+        try:
+            outcome["value"] = step()
+        except BaseException as exc:  # noqa: BLE001 (raised in the test's thread)
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    thread.join(seconds)
+    if thread.is_alive():
+        pytest.fail(f"still waiting after {seconds} s")
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome.get("value")
+
+
+def _kill(process) -> None:
+    """Kill a sidecar left alive (stopped, perhaps) by a failing test."""
+    if process.poll() is None:
+        process.kill()
+        process.wait()
 
 
 def test_render_state_reproduces_the_frame():
@@ -57,13 +99,18 @@ def test_render_state_reproduces_the_frame():
 
 
 def test_sidecar_and_inline_give_the_same_run_and_recording(tmp_path):
-    config = RunConfig(world="office_06", sim="full", seed=1, max_time_s=300)
-    outputs = Outputs(record=True, video=False, progress=False)
+    config = RunConfig(world="office_06", sim="full", seed=1, max_time_s=300, video=False)
     results = [
-        run_full(config, EpisodeOptions(sidecar=sidecar), outputs, tmp_path / str(sidecar))
+        run_full(dataclasses.replace(config, sidecar=sidecar), tmp_path / str(sidecar))
         for sidecar in (True, False)
     ]
-    same = [{k: v for k, v in r.items() if k not in WALL_CLOCK_FIELDS} for r in results]
+    same = [
+        {
+            **{k: v for k, v in r.items() if k not in WALL_CLOCK_FIELDS},
+            "config": {**r["config"], "sidecar": None},  # the one option that differs
+        }
+        for r in results
+    ]
     assert results[0]["all_found"]
     assert same[0] == same[1]
     # The same messages, camera images included, each at the same sim time.
@@ -165,3 +212,98 @@ def test_the_recording_survives_the_episode_dying(tmp_path):
     assert [m["message"] for _, m in logs] == ["before the end"]
     images = readback.read_topics(path, ["/robot_0/camera/image"])["/robot_0/camera/image"]
     assert len(images) == 1
+
+
+def test_a_hung_sidecar_is_killed_after_the_reply_timeout():
+    """A sidecar that is alive but does not answer (stopped here) is killed after the
+    reply timeout with a one-line error that says what to do; it is not waited for
+    again, and closing it then is quick and quiet."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sensing = SidecarSensing(model, SMALL, slots=1, reply_timeout_s=1.0)
+    process = sensing._process
+    try:
+        os.kill(process.pid, signal.SIGSTOP)
+        sensing.shoot(data, [(0, "eye")])
+        start = time.monotonic()
+        with pytest.raises(SensingError, match=r"within 1 s and was killed.*--no-sidecar") as e:
+            _within(10, sensing.collect)
+        assert time.monotonic() - start < 5
+        assert "\n" not in str(e.value)
+        assert process.poll() == -signal.SIGKILL  # killed, not left stopped
+        with pytest.raises(SensingError, match="within 1 s"):
+            sensing.shoot(data, [(0, "eye")])
+        _within(5, sensing.close)
+    finally:
+        _kill(process)
+
+
+def test_a_sidecar_that_stops_reading_is_killed_too():
+    """A send that the sidecar does not read (more than the pipe holds) fails after the
+    reply timeout too, instead of blocking."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sensing = SidecarSensing(model, SMALL, slots=1, reply_timeout_s=1.0)
+    process = sensing._process
+    try:
+        os.kill(process.pid, signal.SIGSTOP)
+        sensing.call("log_message", (0.0, "x" * (8 << 20)), {})  # sent with the frames
+        with pytest.raises(SensingError, match="within 1 s and was killed"):
+            _within(10, lambda: sensing.shoot(data, [(0, "eye")]))
+        assert process.poll() == -signal.SIGKILL
+        _within(5, sensing.close)
+    finally:
+        _kill(process)
+
+
+@pytest.mark.parametrize("sensing_type", [SidecarSensing, InlineSensing])
+def test_an_error_while_closing_keeps_the_error_that_caused_the_close(tmp_path, sensing_type):
+    """Closed because of an error, the sensing's own error at close (a bad recorder call
+    here) becomes a note on it: the error that caused the close is the one raised, and
+    the recording is still closed."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    path = tmp_path / "run.mcap"
+    sensing = sensing_type(model, SMALL, slots=1)
+    recorder = sensing.open_recorder(_recorder_args(path))
+    sensing.shoot(data, [(0, "eye")])
+    recorder.log_camera(0.0, 0, np.zeros((4, 4), np.uint8))  # not an RGB image: fails later
+    with pytest.raises(KeyError, match="the episode's own error") as caught:
+        try:
+            raise KeyError("the episode's own error")
+        finally:
+            sensing.close()
+    noted = "closing the recorder failed too: ValueError: log_camera: rgb must be"
+    assert any(noted in n for n in caught.value.__notes__)
+    assert readback.is_complete(path)
+
+
+def test_a_hung_sidecar_at_close_keeps_the_episode_error(monkeypatch, tmp_path):
+    """An error in the episode's loop closes its sensing (``Episode.__exit__``): with
+    the sidecar hung, the close is bounded (the sidecar killed) and the loop's error is
+    the one that propagates, the recorder's failure to close noted on it."""
+    monkeypatch.setattr(sensing_module, "REPLY_TIMEOUT_S", 1.0)
+    episode = Episode(RunConfig(world="office_06", sim="full", seed=0))
+    process = episode.sensing._process
+    try:
+        episode.sensing.open_recorder(_recorder_args(tmp_path / "run.mcap"))
+        os.kill(process.pid, signal.SIGSTOP)
+        episode._shoot()  # frames due at close
+
+        def fail_in_the_loop() -> None:
+            with episode:
+                raise KeyError("in the episode's loop")
+
+        start = time.monotonic()
+        with pytest.raises(KeyError, match="in the episode's loop") as caught:
+            _within(10, fail_in_the_loop)
+        assert time.monotonic() - start < 5
+        notes = caught.value.__notes__
+        assert any("closing the recorder failed too: SensingError: " in n for n in notes)
+        assert any("did not respond within 1 s" in n for n in notes)
+        assert process.poll() == -signal.SIGKILL
+    finally:
+        _kill(process)

@@ -122,8 +122,11 @@ def test_pb_highest_probability_ties_and_keep():
     d = pb.decide(view(), rng)
     assert d.region == 0 and not d.kept
     np.testing.assert_array_equal(d.scores, P)
-    # PB ignores other robots' (non-busy) decisions
-    assert pb.decide(view(choices=(-1, 0)), rng).region == 0
+    # PB leaves a region another robot has chosen (E_i, SEARCH_SPEC) ...
+    assert pb.decide(view(choices=(-1, 0)), rng).region == 1
+    # ... unless coordination "none" (the literal reading: choose from E)
+    literal = make_strategy(StrategyConfig(name="PB", coordination="none"))
+    assert literal.decide(view(choices=(-1, 0)), rng).region == 0
     # keeps a lower-probability choice while it is eligible
     assert pb.decide(view(choices=(2, -1)), rng).region == 2
     # ties uniform
@@ -144,34 +147,67 @@ def test_rs_pb_skip_unreachable_and_drop_unreachable_choice():
     assert {rs.decide(view(travel=travel), rng).region for _ in range(100)} == {0, 2}
 
 
-def test_rs_pb_variants_leave_regions_other_robots_have_chosen():
+def test_rs_pb_coordinations_leave_regions_other_robots_have_chosen():
     rng = np.random.default_rng(5)
     # T: robot 0 is 10 s from region 0, robot 1 is 25 s from it.
-    for coordination in ("paper", "none"):  # SEARCH_SPEC: other choices do not count
-        pb = make_strategy(StrategyConfig(name="PB", coordination=coordination))
-        assert pb.decide(view(robot=1, choices=(0, -1)), rng).region == 0
+    literal = make_strategy(StrategyConfig(name="PB", coordination="none"))
+    assert literal.decide(view(robot=1, choices=(0, -1)), rng).region == 0
+    paper = make_strategy(StrategyConfig(name="PB"))
     exclusive = make_strategy(StrategyConfig(name="PB", coordination="exclusive"))
     closer = make_strategy(StrategyConfig(name="PB", coordination="closer"))
     # Robot 0 chose region 0 and is nearer to it: robot 1 takes the next best.
-    for pb in (exclusive, closer):
+    for pb in (paper, exclusive, closer):
         d = pb.decide(view(robot=1, choices=(0, -1)), rng)
-        assert d.region == 1 and d.scores[0] == 0.0
+        assert d.region == 1 and d.scores[0] == 0.0 and not d.fallback
     # Robot 1 chose region 0 but robot 0 is nearer: "closer" lets robot 0 take it too,
-    # and robot 1 then gives it up at its own decision; "exclusive" never doubles up.
+    # and robot 1 then gives it up at its own decision; E_i never doubles up.
     assert closer.decide(view(robot=0, choices=(-1, 0)), rng).region == 0
     d = closer.decide(view(robot=1, choices=(0, 0)), rng)
     assert d.region == 1 and not d.kept
-    assert exclusive.decide(view(robot=0, choices=(-1, 0)), rng).region == 1
+    for pb in (paper, exclusive):
+        assert pb.decide(view(robot=0, choices=(-1, 0)), rng).region == 1
     # Equally near: the robot deciding leaves the region to the one that chose it.
     equal = [[10.0, 20.0, 30.0], [10.0, 5.0, 5.0]]
     assert closer.decide(view(robot=1, choices=(0, -1), travel=equal), rng).region == 1
     assert closer.decide(view(robot=0, choices=(-1, 0), travel=equal), rng).region == 1
-    # RS "exclusive": uniform over the rest; nothing left → no choice (idle).
-    rs = make_strategy(StrategyConfig(name="RS", coordination="exclusive"))
+    # RS: uniform over E_i.
+    for coordination in ("paper", "exclusive"):
+        rs = make_strategy(StrategyConfig(name="RS", coordination=coordination))
+        picks = {rs.decide(view(robot=1, choices=(2, -1)), rng).region for _ in range(200)}
+        assert picks == {0, 1}
+    rs = make_strategy(StrategyConfig(name="RS", coordination="none"))
     picks = {rs.decide(view(robot=1, choices=(2, -1)), rng).region for _ in range(200)}
-    assert picks == {0, 1}
-    prob = [1.0, 0.0, 0.0]
-    assert rs.decide(view(robot=1, choices=(0, -1), prob=prob), rng).region is None
+    assert picks == {0, 1, 2}
+
+
+@pytest.mark.parametrize("name", ["RS", "PB"])
+@pytest.mark.parametrize("coordination", ["paper", "exclusive", "closer"])
+def test_rs_pb_fall_back_to_e_when_e_i_is_empty(name, coordination):
+    rng = np.random.default_rng(7)
+    strategy = make_strategy(StrategyConfig(name=name, coordination=coordination))
+    # Only region 0 is left and robot 0 (nearer) has chosen it: E_i is empty, so
+    # robot 1 chooses from E instead of idling.
+    d = strategy.decide(view(robot=1, choices=(0, -1), prob=[1.0, 0.0, 0.0]), rng)
+    assert d.region == 0 and d.fallback and not d.kept
+    # Regions robot 1 cannot reach do not count as E_i: region 1 is unclaimed but out
+    # of reach, so E_i among what it can reach is empty and it falls back to E.
+    travel = [[10.0, 20.0, 30.0], [25.0, math.inf, 5.0]]
+    d = strategy.decide(view(robot=1, choices=(0, -1), travel=travel, prob=[0.6, 0.4, 0.0]), rng)
+    assert d.region == 0 and d.fallback
+    # Nothing reachable at all: no decision, no fallback.
+    nothing = [[10.0, 20.0, 30.0], [math.inf] * 3]
+    d = strategy.decide(view(robot=1, travel=nothing), rng)
+    assert d.region is None and not d.fallback
+
+
+def test_rs_pb_keep_a_choice_while_it_is_in_e():
+    # SEARCH_SPEC 3.4: RS and PB keep their choice while it is in E, even when
+    # another robot (falling back to E) has chosen it as well.
+    rng = np.random.default_rng(8)
+    for name in ("RS", "PB"):
+        strategy = make_strategy(StrategyConfig(name=name))
+        d = strategy.decide(view(robot=1, choices=(0, 0)), rng)
+        assert (d.region, d.kept) == (0, True)
 
 
 def test_dpe_argmax_of_utilities_and_always_redecides():
@@ -200,3 +236,28 @@ def test_dpe_none_when_nothing_has_positive_utility():
     travel = [[math.inf] * 3, [1.0] * 3]
     d = make_strategy(StrategyConfig()).decide(view(travel=travel), rng)
     assert d.region is None and isinstance(d, Decision)
+
+
+def test_dpe_falls_back_to_h_1_when_the_coordination_factor_zeroes_every_region():
+    rng = np.random.default_rng(9)
+    # Regions 0 and 1 are left; robots 1 and 2 stand at their entries (t = 0) and
+    # have chosen them. "paper": h = k3 · t_n^0 / 0 → 0; "exclusive": h = 0. Robot 0
+    # takes the argmax of U with h = 1 instead of idling.
+    travel = [[10.0, 20.0, 30.0], [0.0, 5.0, 5.0], [5.0, 0.0, 5.0]]
+    prob, choices, busy = [0.5, 0.5, 0.0], [-1, 0, 1], [False] * 3
+    v = DecisionView(
+        prob=prob, travel=travel, cover=TC, inter=INTER, robot=0, choices=choices, busy=busy
+    )
+    alone = dpe_utilities(prob, travel, TC, INTER, 0, choices, busy, coordination="none")
+    for coordination in ("paper", "exclusive"):
+        u = dpe_utilities(prob, travel, TC, INTER, 0, choices, busy, coordination=coordination)
+        assert not (u > 0).any()
+        d = make_strategy(StrategyConfig(coordination=coordination)).decide(v, rng)
+        assert d.fallback and d.region == int(np.argmax(alone)) == 0
+        np.testing.assert_array_equal(d.scores, alone)
+    # A region with positive utility: no fallback.
+    d = make_strategy(StrategyConfig()).decide(view(choices=(-1, 0)), rng)
+    assert not d.fallback and d.region is not None
+    # Nothing reachable: no decision and no fallback.
+    d = make_strategy(StrategyConfig()).decide(view(travel=[[math.inf] * 3, [1.0] * 3]), rng)
+    assert d.region is None and not d.fallback

@@ -56,14 +56,16 @@ class Confirmed:
 class Confirmer:
     """Per-robot confirmation of detections over consecutive frames (module docstring).
 
-    A colour is confirmed once; later sightings of it are ignored until :meth:`reset`.
-    Detections without ``world_xyz`` (no depth) do not count.
+    A colour is confirmed once; later sightings of it are ignored until :meth:`reset`,
+    or until the confirmation is :meth:`reject`-ed. Detections without
+    ``world_xyz`` (no depth) do not count.
     """
 
     def __init__(self, config: ConfirmConfig = ConfirmConfig()) -> None:  # noqa: B008
         self.config = config
         self._runs: dict[str, list[tuple[float, float, float]]] = {}
         self._confirmed: dict[str, Confirmed] = {}
+        self._rejected: dict[str, list[tuple[float, float, float]]] = {}
 
     @property
     def confirmed(self) -> dict[str, Confirmed]:
@@ -77,6 +79,8 @@ class Confirmer:
         best: dict[str, tuple[float, float, float]] = {}
         for det in detections:
             if det.world_xyz is None or det.target in self._confirmed:
+                continue
+            if self._is_rejected(det.target, det.world_xyz):
                 continue
             run = self._runs.get(det.target)
             ref = _mean(run) if run else None
@@ -101,10 +105,23 @@ class Confirmer:
         self._runs = runs  # colours missing from this frame lose their run
         return newly
 
+    def reject(self, color: str, position: Sequence[float]) -> None:
+        """Withdraw the confirmation of ``color`` at ``position`` (m, world): it was
+        no target. The colour can be confirmed again elsewhere; detections within
+        ``tolerance_m`` of ``position`` are ignored from now on."""
+        self._confirmed.pop(color, None)
+        self._runs.pop(color, None)
+        self._rejected.setdefault(color, []).append(tuple(float(v) for v in position))
+
+    def _is_rejected(self, color: str, xyz: Sequence[float]) -> bool:
+        tol = self.config.tolerance_m
+        return any(math.dist(xyz, spot) <= tol for spot in self._rejected.get(color, ()))
+
     def reset(self) -> None:
-        """Forget every run and confirmation."""
+        """Forget every run, confirmation and rejected spot."""
         self._runs.clear()
         self._confirmed.clear()
+        self._rejected.clear()
 
 
 def _mean(points: Sequence[tuple[float, float, float]]) -> tuple[float, float, float]:

@@ -236,12 +236,7 @@ def _lookahead_deep(
     pos = np.flatnonzero(p > 0.0)
     k = pos.size
     depth_max = min(horizon, k)
-    states = sum(d * math.comb(k, d) for d in range(1, depth_max + 1))
-    if states > MAX_STATES:
-        raise ValueError(
-            f"horizon {horizon} over {k} unsearched regions needs about {states:.3g} memoised "
-            f"states (limit {MAX_STATES:.0e}); use a smaller horizon"
-        )
+    check_horizon(k, horizon)
     local = {int(j): a for a, j in enumerate(pos)}
     pl = p[pos].tolist()
     st = step[np.ix_(pos, pos)]
@@ -276,6 +271,25 @@ def _lookahead_deep(
         a = local[int(n)]
         out[n] = value(a, 1 << a, 1)
     return out
+
+
+def lookahead_states(n_regions: int, horizon: int) -> int:
+    """Memoised (region, covered set) states of a look-ahead of depth ``horizon``
+    over ``n_regions`` unsearched regions: ``Σ_{d ≤ H} d · C(J, d)``."""
+    return sum(d * math.comb(n_regions, d) for d in range(1, min(horizon, n_regions) + 1))
+
+
+def check_horizon(n_regions: int, horizon: int) -> None:
+    """Raise ``ValueError`` if a look-ahead of ``horizon`` over ``n_regions`` unsearched
+    regions would need more than ``MAX_STATES`` memoised states."""
+    states = lookahead_states(n_regions, horizon)
+    if states > MAX_STATES:
+        fits = [h for h in range(1, n_regions + 1) if lookahead_states(n_regions, h) <= MAX_STATES]
+        deepest = max(fits, default=1)
+        raise ValueError(
+            f"horizon {horizon} over {n_regions} regions needs about {states:.3g} memoised "
+            f"states (limit {MAX_STATES:.0e}); use a horizon of at most {deepest}"
+        )
 
 
 def utilities_checked(

@@ -12,12 +12,17 @@ Conventions (used everywhere in the project):
 configuration space of a disc robot: every cell whose centre is within the
 inflation radius of an obstacle cell (or outside the map). Planners plan on
 ``~blocked``.
+
+Connectivity is the planner's (``mjsearch.planning.wavefront``): a diagonal move
+only when both cells beside it are free, so two free cells are connected exactly
+when a 4-connected path of free cells joins them (``components``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy import ndimage
@@ -133,11 +138,57 @@ class GridMap:
         """Cells whose centre lies in any of the axis-aligned ``boxes`` (bool)."""
         return box_mask(self.shape, self.origin, self.resolution, boxes)
 
+    # -- connectivity ----------------------------------------------------------
+    @cached_property
+    def components(self) -> np.ndarray:
+        """``(rows, cols)`` int: the label (≥ 1) of each free cell's connected component
+        under the planner's moves (4-connected, see the module doc), 0 on blocked cells."""
+        labels, _ = ndimage.label(self.free)
+        labels.setflags(write=False)
+        return labels
+
+    def component_of(self, row: int, col: int) -> int:
+        """Component label of a cell (0 when blocked or off the map)."""
+        return int(self.components[row, col]) if self.contains(row, col) else 0
+
     def reachable_from(self, cells: Sequence[tuple[int, int]]) -> np.ndarray:
-        """C-space free cells 8-connected to any of ``cells`` (bool ``(rows, cols)``)."""
-        labels, _ = ndimage.label(self.free, structure=np.ones((3, 3), dtype=bool))
-        seeds = {int(labels[r, c]) for r, c in cells if self.contains(r, c)} - {0}
-        return np.isin(labels, sorted(seeds)) if seeds else np.zeros(self.shape, bool)
+        """C-space free cells connected to any of ``cells`` by the planner's moves
+        (bool ``(rows, cols)``); blocked or off-map seeds reach nothing."""
+        seeds = {self.component_of(r, c) for r, c in cells} - {0}
+        return np.isin(self.components, sorted(seeds)) if seeds else np.zeros(self.shape, bool)
+
+    def first_of_each_component(self, cells: Sequence[tuple[int, int]]) -> tuple[int, ...]:
+        """Indices into ``cells`` of the first cell of each component they touch, in
+        order (blocked or off-map cells are skipped)."""
+        seen: set[int] = set()
+        out = []
+        for k, (r, c) in enumerate(cells):
+            label = self.component_of(r, c)
+            if label and label not in seen:
+                seen.add(label)
+                out.append(k)
+        return tuple(out)
+
+    def nearest_free(self, x: float, y: float, radius_m: float) -> tuple[int, int] | None:
+        """The free cell for a robot at ``(x, y)`` (m): its own cell when free, else
+        the free cell whose centre is nearest, within ``radius_m`` m (ties: lowest
+        ``(row, col)``); None when there is none (the point may lie off the map)."""
+        row, col = self.world_to_cell(x, y)
+        if self.contains(row, col) and self.free[row, col]:
+            return row, col
+        n = int(np.ceil(radius_m / self.resolution)) + 1
+        rows, cols = self.shape
+        r0, r1 = max(row - n, 0), min(row + n + 1, rows)
+        c0, c1 = max(col - n, 0), min(col + n + 1, cols)
+        if r0 >= r1 or c0 >= c1:
+            return None
+        xs, ys = self.cell_centres()
+        d = np.hypot(xs[None, c0:c1] - x, ys[r0:r1, None] - y)
+        d[~self.free[r0:r1, c0:c1]] = np.inf
+        r, c = np.unravel_index(int(np.argmin(d)), d.shape)
+        if not d[r, c] <= radius_m:
+            return None
+        return r0 + int(r), c0 + int(c)
 
 
 def box_mask(

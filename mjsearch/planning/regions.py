@@ -16,11 +16,20 @@ a 0.3 m target still spans about 17 × 29 pixels at 320 × 240 with a 45° fovy.
 **Times** (SEARCH_SPEC "Times"): ``t_n^i`` = wavefront path length from robot
 ``i`` to ``n``'s entry / nominal speed; ``t_cn`` = coverage path length /
 speed + total turning / turn rate; ``t_{n→m}`` = path length from the end of
-``n``'s coverage plan to ``m``'s entry / speed.
+``n``'s coverage plan to ``m``'s entry / speed. A robot whose centre stands in
+the C-space band of its map (open floor near a wall, blocked for planning) is
+timed from the nearest free cell within ``SNAP_RADIUS_M``, plus the straight line
+to that cell's centre, as its navigator plans.
+
+**Several starts** (a team's spawns, spawn 0 first): the free space the team can
+reach is the union of their components; a region's entry is chosen along the
+wavefront from the first start that reaches the region, and coverage plans use
+that union.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -33,6 +42,11 @@ from mjsearch.planning.grid import Box, GridMap
 from mjsearch.planning.wavefront import distance_field
 
 TWO_PI = 2.0 * np.pi
+SNAP_RADIUS_M = 0.5
+"""How far from a point ``travel_from`` looks for a free cell, m: farther than any
+robot centre that touches no obstacle stands from free space (the band is one
+inflation radius deep), and the navigator's own ``stand_search_m``."""
+Point = tuple[float, float]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -303,35 +317,72 @@ class RegionTables:
         np.fill_diagonal(out, 0.0)
         return out
 
-    def travel_from(self, x: float, y: float) -> np.ndarray:
-        """``t_n`` from the point ``(x, y)`` to every region's entry, s (inf if cut off)."""
-        row, col = self.grid.world_to_cell(x, y)
-        if not self.grid.contains(row, col):
+    def travel_from(self, x: float, y: float, snap_m: float = SNAP_RADIUS_M) -> np.ndarray:
+        """``t_n`` from the point ``(x, y)`` (m) to every region's entry, s.
+
+        From the point's cell when it is free; else from the nearest free cell
+        within ``snap_m`` m, plus the straight line to its centre. ``inf`` for a
+        region cut off from that cell, everywhere when there is no such cell.
+        """
+        grid = self.grid
+        row, col = grid.world_to_cell(x, y)
+        if grid.contains(row, col) and grid.free[row, col]:
+            return self.entry_fields[:, row, col] / self.view.speed_mps
+        cell = grid.nearest_free(x, y, snap_m)
+        if cell is None:
             return np.full(len(self.plans), np.inf)
-        return self.entry_fields[:, row, col] / self.view.speed_mps
+        cx, cy = grid.cell_to_world(*cell)
+        extra = math.hypot(cx - x, cy - y)
+        return (self.entry_fields[:, cell[0], cell[1]] + extra) / self.view.speed_mps
+
+
+def _starts(start: Point | Sequence[Point]) -> list[Point]:
+    """One start ``(x, y)`` or a sequence of them, as a list."""
+    if len(start) and np.ndim(start[0]) == 0:
+        return [tuple(start)]  # type: ignore[list-item]
+    return [tuple(s) for s in start]  # type: ignore[union-attr]
 
 
 def entry_points(
     grid: GridMap,
     boxes: Sequence[Sequence[Box]],
-    start: tuple[float, float],
-    given: Sequence[tuple[float, float] | None] | None = None,
+    start: Point | Sequence[Point],
+    given: Sequence[Point | None] | None = None,
     margin_m: float = 0.4,
-) -> list[tuple[float, float]]:
+) -> list[Point]:
     """Each region's entry: where a robot coming from ``start`` first gets
-    ``margin_m`` inside it (the closest such cell along the wavefront)."""
-    field_from_start = distance_field(grid.free, grid.world_to_cell(*start), grid.resolution)
-    reached = np.isfinite(field_from_start)
+    ``margin_m`` inside it (the closest such cell along the wavefront).
+
+    ``start`` is one point (m) or several (a team's spawns, spawn 0 first): then
+    the region is entered from the first start whose component holds one of its
+    cells.
+
+    Raises:
+        ValueError: no start reaches a region that has no given entry.
+    """
+    starts = _starts(start)
+    cells = [grid.world_to_cell(*s) for s in starts]
+    labels = [grid.component_of(*c) for c in cells]
+    fields: dict[int, np.ndarray] = {}
     out = []
     for k, region_boxes in enumerate(boxes):
         if given is not None and given[k] is not None:
             out.append(tuple(given[k]))
             continue
+        mask = grid.box_mask(region_boxes)
+        held = set(np.unique(grid.components[mask]).tolist()) - {0}
+        i = next((i for i, label in enumerate(labels) if label in held), None)
+        if i is None:
+            raise ValueError(f"region {k} ({region_boxes}) is reached from none of {starts}")
+        if i not in fields:
+            fields[i] = distance_field(grid.free, cells[i], grid.resolution)
+        field_from_start = fields[i]
+        reached = np.isfinite(field_from_start)
         inner = _interior(grid, region_boxes, margin_m) & reached
         if not inner.any():
-            inner = grid.box_mask(region_boxes) & reached
-        cells = np.argwhere(inner)
-        best = cells[int(np.argmin(field_from_start[inner]))]
+            inner = mask & reached
+        found = np.argwhere(inner)
+        best = found[int(np.argmin(field_from_start[inner]))]
         out.append(grid.cell_to_world(int(best[0]), int(best[1])))
     return out
 
@@ -340,13 +391,18 @@ def build_tables(
     grid: GridMap,
     region_ids: Sequence[str],
     boxes: Sequence[Sequence[Box]],
-    start: tuple[float, float],
-    given_entries: Sequence[tuple[float, float] | None] | None = None,
+    start: Point | Sequence[Point],
+    given_entries: Sequence[Point | None] | None = None,
     view: ViewModel = ViewModel(),
 ) -> RegionTables:
-    """Entry points, coverage plans and entry distance fields of all regions."""
-    entries = entry_points(grid, boxes, start, given_entries)
-    reachable = grid.reachable_from([grid.world_to_cell(*start)])
+    """Entry points, coverage plans and entry distance fields of all regions.
+
+    ``start``: one point (m) or a team's spawns, spawn 0 first (see
+    ``entry_points``); coverage plans use the union of their components.
+    """
+    starts = _starts(start)
+    entries = entry_points(grid, boxes, starts, given_entries)
+    reachable = grid.reachable_from([grid.world_to_cell(*s) for s in starts])
     fields = np.stack(
         [distance_field(grid.free, grid.world_to_cell(*e), grid.resolution) for e in entries]
     )

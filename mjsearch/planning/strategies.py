@@ -3,27 +3,39 @@
 A strategy maps a ``DecisionView`` (what robot ``i`` knows at an event) to a
 ``Decision``. Candidates are the eligible regions
 ``E = {n : p_n > 0, no busy robot covering n}`` that robot ``i`` can reach
-(``t_n^i < ∞``); DPE further needs ``U_i(n) > 0``.
+(``t_n^i < ∞``); SEARCH_SPEC "Eligible regions" and "Strategies":
 
-- **RS**: uniform over the candidates.
-- **PB**: ``argmax p_n`` over the candidates.
-- **DPE**: ``argmax U_i(n)`` (``mjsearch.planning.dpe``).
+- **RS**: uniform over ``E_i``, the candidates that no other robot has currently
+  chosen (the team's unsearched regions nobody has taken yet).
+- **PB**: ``argmax p_n`` over ``E_i``.
+- **DPE**: ``argmax U_i(n)`` over the candidates (``mjsearch.planning.dpe``): its
+  coordination factor ``h``, not ``E_i``, keeps the robots apart.
 
-SEARCH_SPEC gives RS and PB no coordination: a region that another robot has
-chosen but not entered stays a candidate, so two PB robots head for the same
-region, and the one that arrives second has wasted its trip. ``coordination``
-offers a variant of ours for them (named, never the default): ``"paper"`` and
-``"none"`` keep SEARCH_SPEC's reading; ``"closer"`` drops a region that another
-robot has chosen and is at least as near to (``t_n^j ≤ t_n^i``), the robots DPE's
-``"closer"`` deters (there by ``h = k3``, here outright); ``"exclusive"`` drops
-every region another robot has chosen, as DPE's ``"exclusive"`` (``h = 0``) does.
+``coordination`` means one thing for all three strategies (SEARCH_SPEC's table):
+
+============  ===============================================  ==========================
+coordination  RS, PB choose from                               DPE ``h_i(n)``
+============  ===============================================  ==========================
+``paper``     ``E_i`` (default)                                as printed (4.4)
+``none``      ``E`` (the literal reading)                      1
+``closer``    ``E`` less regions a chooser at least as near    ``k3`` then, else 1
+              has taken (``t_n^j ≤ t_n^i``)
+``exclusive`` ``E_i``                                          0 for a taken region
+============  ===============================================  ==========================
+
+Fallbacks, each marked ``fallback=True`` on the ``Decision``: when that set is
+empty among the regions the robot can reach, RS and PB choose from all of them
+(``E_i = E``); when every candidate has ``U_i(n) = 0`` only because of the
+coordination factor, DPE takes the argmax of ``U`` with ``h = 1``. A robot that
+can reach no region of ``E`` gets no decision (it waits for the next event).
 
 Ties: uniform among the scores within ``TIE_RTOL`` (relative) of the maximum,
 drawn from the run's generator (only when there is more than one). Re-decision
 (SEARCH_SPEC 3.4): DPE re-evaluates at every call; RS and PB keep the robot's
-current choice (``choices[robot]``) while it is still a candidate, so they
-re-decide only when it becomes ineligible or after covering (the coordinator
-clears the choice then). Pure NumPy.
+current choice (``choices[robot]``) while it is a candidate (under ``closer``,
+while no chooser at least as near has taken it), so they re-decide only when it
+becomes ineligible or after covering (the coordinator clears the choice then).
+Pure NumPy.
 """
 
 from __future__ import annotations
@@ -126,11 +138,13 @@ class DecisionView:
 class Decision:
     """A strategy's answer: ``region`` (None = stay idle), the ``scores`` it
     maximised over the candidates (0 elsewhere; DPE: utilities, PB: ``p``,
-    RS: 1), and whether the current choice was ``kept`` without re-deciding."""
+    RS: 1), whether the current choice was ``kept`` without re-deciding, and
+    whether it came from a ``fallback`` (module docstring)."""
 
     region: int | None
     scores: np.ndarray
     kept: bool = False
+    fallback: bool = False
 
 
 @runtime_checkable
@@ -159,8 +173,22 @@ def pick_best(scores: ArrayLike, candidates: ArrayLike, rng: np.random.Generator
     return int(top[rng.integers(top.size)])
 
 
+def taken_by_others(view: DecisionView, coordination: str) -> np.ndarray:
+    """Regions RS and PB leave to other robots under ``coordination`` (a mask):
+    every region another robot has chosen (``paper``, ``exclusive``: ``E \\ E_i``),
+    those a chooser at least as near has chosen (``closer``), or none (``none``)."""
+    if coordination == "none":
+        return np.zeros(view.prob.shape[0], dtype=bool)
+    if coordination == "closer":
+        return dpe.contested(view.inputs, "closer")
+    if coordination in ("paper", "exclusive"):
+        return dpe.contested(view.inputs, "exclusive")
+    raise ValueError(f"coordination must be one of {dpe.COORDINATIONS}, got {coordination!r}")
+
+
 class _Keeper:
-    """RS and PB: keep the current choice while it is a candidate."""
+    """RS and PB: choose from ``E_i`` (or ``E`` when it is empty); keep the current
+    choice while it is a candidate."""
 
     config: StrategyConfig
 
@@ -171,12 +199,19 @@ class _Keeper:
         raise NotImplementedError
 
     def decide(self, view: DecisionView, rng: np.random.Generator) -> Decision:
-        cand = view.candidates() & ~dpe.contested(view.inputs, self.config.coordination)
+        reachable = view.candidates()
+        taken = taken_by_others(view, self.config.coordination)
+        own = reachable & ~taken
+        fallback = bool(reachable.any() and not own.any())
+        cand = reachable if fallback else own
         scores = self._scores(view, cand)
         cur = view.current
-        if cur is not None and cand[cur]:
+        keep = cur is not None and reachable[cur]
+        if keep and self.config.coordination == "closer":
+            keep = not taken[cur]
+        if keep:
             return Decision(cur, scores, kept=True)
-        return Decision(pick_best(scores, cand, rng), scores)
+        return Decision(pick_best(scores, cand, rng), scores, fallback=fallback)
 
 
 class RandomSelection(_Keeper):
@@ -201,10 +236,18 @@ class DPEStrategy:
 
     def decide(self, view: DecisionView, rng: np.random.Generator) -> Decision:
         c = self.config
-        u = dpe.utilities_checked(
-            view.inputs, k1=c.k1, k2=c.k2, k3=c.k3, coordination=c.coordination, horizon=c.horizon
-        )
+        u = self._utilities(view, c.coordination)
+        if not (u > 0.0).any() and c.coordination != "none":
+            alone = self._utilities(view, "none")  # h = 1
+            if (alone > 0.0).any():
+                return Decision(pick_best(alone, alone > 0.0, rng), alone, fallback=True)
         return Decision(pick_best(u, u > 0.0, rng), u)
+
+    def _utilities(self, view: DecisionView, coordination: str) -> np.ndarray:
+        c = self.config
+        return dpe.utilities_checked(
+            view.inputs, k1=c.k1, k2=c.k2, k3=c.k3, coordination=coordination, horizon=c.horizon
+        )
 
 
 def make_strategy(config: StrategyConfig) -> Strategy:

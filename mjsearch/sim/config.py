@@ -1,13 +1,32 @@
-"""The configuration of one search run (frozen; derive with ``dataclasses.replace``)."""
+"""The complete configuration of one search run (frozen; derive with ``dataclasses.replace``).
+
+A ``RunConfig`` holds every option that can change a run or what it writes, and
+nothing else: ``result.json`` and the MCAP metadata record it whole
+(:meth:`RunConfig.to_dict`), and :meth:`RunConfig.from_dict` reads it back, so
+``mjsearch run --config result.json`` repeats a run exactly. The command line
+takes its defaults from here, so the two never disagree.
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
+from mjsearch.planning.dpe import check_horizon
 from mjsearch.planning.strategies import StrategyConfig
 
+if TYPE_CHECKING:
+    from mjsearch.perception.camera import CameraConfig
+
 SIMULATORS = ("graph", "full")
+
+
+class ConfigError(ValueError):
+    """A run configuration that is invalid, or that its world cannot hold (too many
+    targets for its floor, a horizon too deep for its regions…). The message is
+    one line naming the option and how to fix it; the CLI prints it and exits 2."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -16,36 +35,133 @@ class RunConfig:
 
     Attributes:
         world: bundled world name or MJCF path.
-        sim: ``"graph"`` (region-level durations) or ``"full"`` (MuJoCo).
+        sim: ``"full"`` (MuJoCo) or ``"graph"`` (region-level durations).
         robots: team size ``N`` (robot ``k`` starts at ``spawn/k``).
         targets: number of targets ``G``.
-        seed: seed of the run's one ``numpy.random.Generator``.
+        seed: seed of the run's one ``numpy.random.Generator`` (≥ 0).
         prior_variation: ``v`` in [0, 1): the truth is the prior perturbed by ±v.
         strategy: RS / PB / DPE and its parameters.
-        max_time_s: sim-time limit; reaching it is reported as timed out.
+        max_time_s: sim-time limit, s; reaching it is reported as timed out.
+        obstacles: boxes placed at random, unknown to the robots (full run).
+        camera_hz: camera rate, Hz of sim time (full run).
+        camera_width, camera_height: camera image size, pixels (full run).
+        sidecar: cameras, detection and recorder in a second process (full run;
+            the same result either way).
+        record: write ``run.mcap`` (full run).
+        video: write ``video.mp4`` (full run).
+        video_speed: video speed-up over sim time (full run).
     """
 
     world: str = "office_25"
-    sim: str = "graph"
+    sim: str = "full"
     robots: int = 2
     targets: int = 3
     seed: int = 0
     prior_variation: float = 0.0
     strategy: StrategyConfig = field(default_factory=StrategyConfig)
     max_time_s: float = 3600.0
+    obstacles: int = 0
+    camera_hz: float = 5.0
+    camera_width: int = 320
+    camera_height: int = 240
+    sidecar: bool = True
+    record: bool = True
+    video: bool = True
+    video_speed: float = 10.0
 
     def __post_init__(self) -> None:
+        if not isinstance(self.world, str) or not self.world:
+            raise ConfigError(
+                f"world must be a bundled world name or an MJCF path, got {self.world!r}"
+            )
         if self.sim not in SIMULATORS:
-            raise ValueError(f"sim must be one of {SIMULATORS}, got {self.sim!r}")
-        if self.robots < 1:
-            raise ValueError(f"robots must be at least 1, got {self.robots}")
-        if self.targets < 1:
-            raise ValueError(f"targets must be at least 1, got {self.targets}")
-        if not 0.0 <= self.prior_variation < 1.0:
-            raise ValueError(f"prior_variation must be in [0, 1), got {self.prior_variation}")
-        if not self.max_time_s > 0:
-            raise ValueError(f"max_time_s must be > 0 s, got {self.max_time_s}")
+            raise ConfigError(f"sim must be one of {SIMULATORS}, got {self.sim!r}")
+        if not isinstance(self.strategy, StrategyConfig):
+            raise ConfigError(f"strategy must be a StrategyConfig, got {self.strategy!r}")
+        _integer(self, "robots", 1)
+        _integer(self, "targets", 1)
+        _integer(self, "seed", 0)
+        _integer(self, "obstacles", 0)
+        _integer(self, "camera_width", 16, 4096)
+        _integer(self, "camera_height", 16, 4096)
+        for name in ("sidecar", "record", "video"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"{name} must be true or false, got {getattr(self, name)!r}")
+        v = _number(self, "prior_variation")
+        if not 0.0 <= v < 1.0:
+            raise ConfigError(
+                f"prior_variation must be in [0, 1) (0.1 … 0.5 in Fig. 5.3), got {v}"
+            )
+        for name in ("max_time_s", "camera_hz", "video_speed"):
+            if not _number(self, name) > 0:
+                raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
 
     def to_dict(self) -> dict:
-        """JSON-ready, every option included."""
+        """JSON-ready, every option included (what :meth:`from_dict` reads)."""
         return dataclasses.asdict(self)
+
+    def check_world(self, n_regions: int) -> None:
+        """Refuse what a world of ``n_regions`` regions cannot hold (before the run).
+
+        Raises:
+            ConfigError: a DPE horizon too deep to compute over these regions.
+        """
+        if self.strategy.name == "DPE" and self.strategy.horizon > 1:
+            try:
+                check_horizon(n_regions, self.strategy.horizon)
+            except ValueError as exc:
+                raise ConfigError(f"strategy.horizon: {exc}") from None
+
+    def camera(self) -> CameraConfig:
+        """The robots' camera (size and rate; the render settings are the defaults)."""
+        from mjsearch.perception.camera import CameraConfig  # cv2 and GL: full runs only
+
+        return CameraConfig(
+            width=self.camera_width, height=self.camera_height, rate_hz=self.camera_hz
+        )
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RunConfig:
+        """A config from :meth:`to_dict`'s form; missing fields take their defaults.
+
+        Raises:
+            ConfigError: an unknown field, a field of the wrong type or out of range.
+        """
+        if not isinstance(data, dict):
+            raise ConfigError(f"a run configuration is a JSON object, got {type(data).__name__}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise ConfigError(
+                f"unknown configuration field {unknown[0]!r}; fields: {sorted(names)}"
+            )
+        values = dict(data)
+        strategy = values.get("strategy", {})
+        if isinstance(strategy, dict):
+            known = {f.name for f in dataclasses.fields(StrategyConfig)}
+            bad = sorted(set(strategy) - known)
+            if bad:
+                raise ConfigError(f"unknown strategy field {bad[0]!r}; fields: {sorted(known)}")
+            try:
+                values["strategy"] = StrategyConfig(**strategy)
+            except ValueError as exc:
+                raise ConfigError(f"strategy: {exc}") from None
+        return cls(**values)
+
+
+def _integer(config: RunConfig, name: str, low: int, high: float = math.inf) -> None:
+    value = getattr(config, name)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"{name} must be an integer, got {value!r}")
+    if not low <= value <= high:
+        bound = f"≥ {low}" if high == math.inf else f"in [{low}, {high}]"
+        raise ConfigError(f"{name} must be {bound}, got {value}")
+
+
+def _number(config: RunConfig, name: str) -> float:
+    """The field as a float (stored back, so 600 and 600.0 make one configuration)."""
+    value = getattr(config, name)
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ConfigError(f"{name} must be a finite number, got {value!r}")
+    object.__setattr__(config, name, float(value))
+    return float(value)

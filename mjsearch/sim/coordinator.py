@@ -327,7 +327,13 @@ class Coordinator:
             d = self.strategy.decide(view, self.rng)
             if not d.kept:
                 self.decisions.append(
-                    {"robot": r, "time": self.time, "region": d.region, "scores": d.scores}
+                    {
+                        "robot": r,
+                        "time": self.time,
+                        "region": d.region,
+                        "scores": d.scores,
+                        "fallback": d.fallback,
+                    }
                 )
             self._choices[r] = -1 if d.region is None else d.region
 

@@ -15,7 +15,14 @@ confirmers at the next (one camera period later, 0.2 s at 5 Hz), as with a real
 camera pipeline. That gives the renderer a whole period to work beside the
 physics and navigation: in a second process by default (the sidecar,
 ``sim/sensing.py``, which also holds the recorder), or in this one
-(``EpisodeOptions(sidecar=False)``); both give the same run.
+(``RunConfig(sidecar=False)``); both give the same run.
+
+Finds: a robot's confirmed colour counts when it is a colour the mission's
+targets wear (what the robots know). The simulator, as referee, then matches it
+to the true target of that colour within ``FIND_MATCH_M``; a confirmation that
+matches no true target is a *false find*: recorded, rejected (the robot keeps
+searching and ignores that spot), never counted as found. Collisions are
+counted at every physics step.
 """
 
 from __future__ import annotations
@@ -24,18 +31,18 @@ import dataclasses
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from mjsearch.perception.camera import CameraConfig
 from mjsearch.perception.confirm import Confirmer
+from mjsearch.planning.regions import SNAP_RADIUS_M
 from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import distance_field
 from mjsearch.robot import navigator as nav
 from mjsearch.robot.model import CAMERA, ROBOT_RADIUS_M
-from mjsearch.sim.config import RunConfig
+from mjsearch.sim.config import ConfigError, RunConfig
 from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.search_world import (
@@ -53,20 +60,12 @@ from mjsearch.world.semantics import World, load_world
 from mjsearch.world.targets import add_target
 
 CONTROL_HZ = 20.0
+"""Navigation (control) rate, Hz."""
 MAX_STUCK = 3
 """Consecutive stuck reports after which a robot is declared failed."""
-
-
-@dataclass(frozen=True, kw_only=True)
-class EpisodeOptions:
-    """What a full run adds to a ``RunConfig``."""
-
-    camera: CameraConfig = field(default_factory=CameraConfig)
-    obstacles: int = 0
-    control_hz: float = CONTROL_HZ
-    sidecar: bool = True
-    """Render, detect and record in a second process beside the physics
-    (``sim/sensing.py``); False does it all in this process. Same results either way."""
+FIND_MATCH_M = 1.0
+"""A confirmed colour is the true target of that colour when its estimated
+position lies within this distance of it (m); else it is a false find."""
 
 
 @dataclass
@@ -89,22 +88,19 @@ class Snapshot:
 class Episode:
     """A full MuJoCo search run; :meth:`run` returns the coordinator's record."""
 
-    def __init__(
-        self,
-        config: RunConfig,
-        options: EpisodeOptions = EpisodeOptions(),  # noqa: B008 (frozen)
-    ) -> None:
+    def __init__(self, config: RunConfig) -> None:
         self.config = config
-        self.options = options
+        self.camera = config.camera()
         self.world: World = load_world(config.world)
         self.world.validate(n_robots=config.robots, robot_radius=ROBOT_RADIUS_M)
+        config.check_world(len(self.world.regions))
         n_colors = len(TARGET_COLORS)
         if config.targets > n_colors and not self.world.fixed_targets:
-            raise ValueError(
-                f"a full run tells targets apart by colour: at most {n_colors} targets, "
-                f"got {config.targets}"
+            raise ConfigError(
+                f"targets: a full run tells targets apart by colour: at most {n_colors} "
+                f"targets, got {config.targets}"
             )
-        self.search: SearchWorld = prepare(self.world)
+        self.search: SearchWorld = prepare(self.world, n_robots=config.robots)
         self.rng = np.random.default_rng(config.seed)
         # Contract with the graph simulator: targets are the first draws.
         fixed = fixed_targets(self.world)
@@ -117,8 +113,12 @@ class Episode:
             variation=config.prior_variation,
             min_separation=TARGET_SEPARATION_M,
         )
+        # The colours the mission's targets wear: all that the robots know of them.
+        self.mission_colors = frozenset(t.colour for t in fixed) if fixed else frozenset(
+            palette_for(config.targets)
+        )
         self.obstacles = place_obstacles(
-            self.search, options.obstacles, self.rng, self.targets, config.robots
+            self.search, config.obstacles, self.rng, self.targets, config.robots
         )
         self.spec = self.world.spec()
         for t in [] if fixed else self.targets:
@@ -139,7 +139,7 @@ class Episode:
         mujoco.mj_forward(self.model, self.data)
 
         dt = self.model.opt.timestep
-        self.substeps = max(1, round(1.0 / (options.control_hz * dt)))
+        self.substeps = max(1, round(1.0 / (CONTROL_HZ * dt)))
         control_hz = 1.0 / (self.substeps * dt)
         nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=control_hz)
         self.navigators = [
@@ -148,11 +148,12 @@ class Episode:
         ]
         nav.link(self.navigators)
         self.bases = np.array([n.body for n in self.navigators])  # each robot's base_link
-        sensing = SidecarSensing if options.sidecar else InlineSensing
-        self.sensing = sensing(self.model, options.camera, slots=config.robots)
+        sensing = SidecarSensing if config.sidecar else InlineSensing
+        self.sensing = sensing(self.model, self.camera, slots=config.robots)
         self.camera_names = [robot_prefix(k) + CAMERA for k in range(config.robots)]
         self.confirmers = [Confirmer() for _ in range(config.robots)]
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
+        self.false_finds: list[dict] = []
         self.tasks = [RobotTask() for _ in range(config.robots)]
         self.coordinator = Coordinator(
             strategy=make_strategy(config.strategy),
@@ -214,7 +215,9 @@ class Episode:
         distance field from its cell over its own map with its marks (moves are
         symmetric, so it holds the path length to every entry); the others use the
         world's precomputed fields, since marks that never blocked a path do not
-        change the shortest paths' lengths enough to matter for a decision.
+        change the shortest paths' lengths enough to matter for a decision. Either
+        way a robot whose centre lies in its map's C-space band (open floor near a
+        wall) is timed from the nearest free cell, plus the distance to it.
         """
         tables = self.search.tables
         rows = []
@@ -224,17 +227,18 @@ class Episode:
                 rows.append(tables.travel_from(x, y))
                 continue
             grid = navigator.grid
-            cell = grid.world_to_cell(x, y)
+            cell = grid.nearest_free(x, y, SNAP_RADIUS_M)  # as travel_from, on its own map
+            if cell is None:
+                rows.append(np.full(len(self._entry_cells), np.inf))
+                continue
             key = (k, navigator.replans, cell)  # the map as of the robot's last replan
             if key not in self._field_cache:
                 self._field_cache = {kk: v for kk, v in self._field_cache.items() if kk[0] != k}
                 entries = self._entry_cells
-                lengths = np.full(len(entries), np.inf)
-                if grid.contains(*cell) and grid.free[cell]:
-                    field = distance_field(grid.free, cell, grid.resolution)
-                    lengths = field[entries[:, 0], entries[:, 1]]
-                self._field_cache[key] = lengths / tables.view.speed_mps
-            rows.append(self._field_cache[key])
+                field = distance_field(grid.free, cell, grid.resolution)
+                self._field_cache[key] = field[entries[:, 0], entries[:, 1]]
+            offset = math.dist((x, y), grid.cell_to_world(*cell))
+            rows.append((self._field_cache[key] + offset) / tables.view.speed_mps)
         return np.stack(rows)
 
     def _event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
@@ -314,15 +318,34 @@ class Episode:
                 self._confirm(k, found, t)
 
     def _confirm(self, k: int, found, t: float) -> None:
-        """A confirmed colour: which target it is (bookkeeping), then the event."""
-        if found.target in self.found_colors:
+        """A confirmed colour of the mission: the referee's match to a true target,
+        then the event; no match is a false find (module docstring)."""
+        if found.target in self.found_colors or found.target not in self.mission_colors:
+            return  # found already, or a colour no target of this mission wears
+        x, y = (float(v) for v in found.position[:2])
+        target = next(
+            (
+                tg
+                for tg in self.targets
+                if tg.colour == found.target and math.dist(tg.xy, (x, y)) <= FIND_MATCH_M
+            ),
+            None,
+        )
+        if target is None:
+            self.false_finds.append(
+                {"time_s": t, "robot": k, "color": found.target, "position": [x, y]}
+            )
+            self.confirmers[k].reject(found.target, found.position)
             return
-        if not any(tg.colour == found.target for tg in self.targets):
-            return  # a palette colour that no target wears: nothing to report
-        target = self.targets_by_color(found.target)
         self.found_colors[found.target] = (k, t, found.position)
-        region = self.world.region_at(*found.position[:2])
+        region = self.world.region_at(x, y)
         self._event(EventKind.TARGET_FOUND, k, target=target.index, region=region)
+
+    def _step(self) -> None:
+        """One control period of physics, touches counted at every step."""
+        for _ in range(self.substeps):
+            mujoco.mj_step(self.model, self.data)
+            self._contacts()
 
     def _contacts(self) -> None:
         """Count new touches: robot with robot, or robot with anything solid."""
@@ -346,7 +369,7 @@ class Episode:
         """Simulate until every target is found, the time limit, or ``should_stop()``."""
         start = time.perf_counter()
         observers = observers or []
-        camera_period = 1.0 / self.options.camera.rate_hz
+        camera_period = self.camera.period_s
         next_camera = camera_period
         self._event(EventKind.START)
         self._shoot()  # the frames of t = 0
@@ -369,8 +392,7 @@ class Episode:
                         break
             if self.coordinator.done:
                 break
-            mujoco.mj_step(self.model, self.data, nstep=self.substeps)
-            self._contacts()
+            self._step()
             if float(self.data.time) + 1e-9 >= next_camera:
                 next_camera += camera_period
                 self._look()
@@ -407,8 +429,9 @@ class Episode:
         return next(t for t in self.targets if t.colour == color)
 
     def estimated_positions(self) -> dict[int, list[float]]:
-        """Target index → the camera's estimate of its position (m), for found targets."""
+        """Target index → the camera's estimate of its position ``[x, y]`` (m, the
+        dimensions of ``Target.xy``), for found targets."""
         out = {}
         for color, (_, _, position) in self.found_colors.items():
-            out[self.targets_by_color(color).index] = [float(v) for v in position]
+            out[self.targets_by_color(color).index] = [float(v) for v in position[:2]]
         return out

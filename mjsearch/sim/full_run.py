@@ -10,22 +10,11 @@ from __future__ import annotations
 import contextlib
 import signal
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import Episode, EpisodeOptions
+from mjsearch.sim.episode import Episode
 from mjsearch.sim.result import build_result, write_result
-
-
-@dataclass(frozen=True, kw_only=True)
-class Outputs:
-    """Which files a full run writes into its folder."""
-
-    record: bool = True
-    video: bool = True
-    video_speed: float = 10.0
-    progress: bool = True
 
 
 class _StopFlag:
@@ -49,26 +38,27 @@ class _StopFlag:
             signal.signal(sig, handler)
 
 
-def run_full(config: RunConfig, options: EpisodeOptions, outputs: Outputs, out_dir: Path) -> dict:
-    """Run one full episode and write its outputs into ``out_dir``; returns the result."""
+def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dict:
+    """Run one full episode of ``config`` and write its outputs (``config.record``,
+    ``config.video``) into ``out_dir``; returns the result. ``progress`` shows a bar."""
     start = time.perf_counter()
-    out_dir.mkdir(parents=True, exist_ok=True)
-    with Episode(config, options) as episode, contextlib.ExitStack() as stack:
+    with Episode(config) as episode, contextlib.ExitStack() as stack:
+        out_dir.mkdir(parents=True, exist_ok=True)  # only once the run can start
         (out_dir / "world.xml").write_text(episode.spec.to_xml())
         observers = []
-        if outputs.record or outputs.video:
+        if config.record or config.video:
             from mjsearch.sim.recording import EpisodeRecording
 
             recording = EpisodeRecording(
                 episode,
-                out_dir / "run.mcap" if outputs.record else None,
-                out_dir / "video.mp4" if outputs.video else None,
-                speed=outputs.video_speed,
+                out_dir / "run.mcap" if config.record else None,
+                out_dir / "video.mp4" if config.video else None,
+                speed=config.video_speed,
             )
             observers.append(stack.enter_context(recording))
-        progress = stack.enter_context(_Progress(config, enabled=outputs.progress))
+        bar = stack.enter_context(_Progress(config, enabled=progress))
         flag = stack.enter_context(_StopFlag())
-        record = episode.run(observers, progress, lambda: flag.stop)
+        record = episode.run(observers, bar, lambda: flag.stop)
         if episode.interrupted:
             record = {**record, "outcome": "interrupted", "end_time": float(episode.data.time)}
         result = build_result(
@@ -78,7 +68,8 @@ def run_full(config: RunConfig, options: EpisodeOptions, outputs: Outputs, out_d
             targets=tuple(episode.targets),
             record=record,
             wall_time_s=time.perf_counter() - start,
-            extra=_extra(episode, options),
+            false_finds=episode.false_finds,
+            extra=_extra(episode),
         )
         estimated = episode.estimated_positions()
         for target in result["targets"]:
@@ -89,15 +80,12 @@ def run_full(config: RunConfig, options: EpisodeOptions, outputs: Outputs, out_d
     return result
 
 
-def _extra(episode: Episode, options: EpisodeOptions) -> dict:
+def _extra(episode: Episode) -> dict:
     sim_time = float(episode.data.time)
+    camera = episode.camera
     return {
         "full": {
-            "camera": {
-                "width": options.camera.width,
-                "height": options.camera.height,
-                "rate_hz": options.camera.rate_hz,
-            },
+            "camera": {"width": camera.width, "height": camera.height, "rate_hz": camera.rate_hz},
             "obstacles": [
                 {"x": x, "y": y, "half_x": hx, "half_y": hy, "yaw": yaw}
                 for x, y, hx, hy, yaw in episode.obstacles

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from mjsearch.planning.grid import GridMap
+from mjsearch.sim.config import ConfigError
 from mjsearch.sim.search_world import SearchWorld
 from mjsearch.sim.targets import Target
 from mjsearch.world.rasterize import rasterize
@@ -32,10 +33,10 @@ def place_obstacles(
     with the box in place, so an obstacle never makes a region unreachable.
 
     Raises:
-        ValueError: no such place was found for one of them.
+        ConfigError: no such place was found for one of them.
     """
     if count < 0:
-        raise ValueError(f"obstacles must be ≥ 0, got {count}")
+        raise ConfigError(f"obstacles must be ≥ 0, got {count}")
     grid: GridMap = search.grid
     spawns = [(s.x, s.y) for s in search.world.spawns[:n_robots]]
     spawn_cells = [grid.world_to_cell(*s) for s in spawns]
@@ -63,7 +64,8 @@ def place_obstacles(
                 placed.append((round(x, 3), round(y, 3), round(hx, 3), round(hy, 3), round(yaw, 4)))
                 break
         else:
-            raise ValueError(
-                f"could not place obstacle {k} without cutting a region off; ask for fewer"
+            raise ConfigError(
+                f"obstacles: could not place obstacle {k} of {count} without cutting a "
+                "region off; ask for fewer"
             )
     return placed

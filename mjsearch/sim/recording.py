@@ -49,7 +49,7 @@ class EpisodeRecording:
                 raise ValueError("EpisodeRecording needs an MCAP path, a video path or both")
             mcap_path = self._scratch = video_path.with_name(f".{video_path.stem}.scratch.mcap")
             self._scratch.unlink(missing_ok=True)
-        cam = episode.options.camera
+        cam = episode.camera
         video = (
             {
                 "path": video_path,

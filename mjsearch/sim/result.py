@@ -10,11 +10,17 @@ Keys (times in seconds of sim time unless named ``wall_*``):
 - ``all_found``, ``timed_out``: booleans; ``end_time_s``: when the run stopped.
 - ``targets``: per target ``index``, ``color``, ``region`` (id), ``position``
   ``[x, y]`` (m, ground truth), ``found_time_s`` and ``found_by`` (robot index),
-  both null when not found.
+  both null when not found; a full run adds ``estimated_position`` ``[x, y]``
+  (m, the camera's estimate; null when not found).
+- ``false_finds``: confirmations of a mission colour that matched no true
+  target: ``time_s``, ``robot``, ``color``, ``position`` ``[x, y]`` (m); never
+  counted as found (always empty on the graph simulator's perfect detection).
 - ``regions_covered``: in order, ``region``, ``robot``, ``start_s``, ``end_s``
   (null while in progress), and ``interrupted``/``aborted`` when so.
-- ``decisions``: ``robot``, ``time_s``, ``region`` (id or null: wait) and
-  ``utilities`` (the strategy's score of every region, region order).
+- ``decisions``: ``robot``, ``time_s``, ``region`` (id or null: wait),
+  ``utilities`` (the strategy's score of every region, region order) and
+  ``fallback`` (RS/PB chose from ``E`` because ``E_i`` was empty, or DPE used
+  ``h = 1`` because the coordination factor zeroed every region).
 - ``events``: the coordinator's log (``kind``, ``time``, and its fields).
 - ``map_resets``, ``final_map``; ``versions``; ``wall_time_s`` (the only
   field that differs between two runs of the same configuration).
@@ -24,6 +30,7 @@ from __future__ import annotations
 
 import json
 import platform
+from collections.abc import Sequence
 from pathlib import Path
 
 import mujoco
@@ -55,6 +62,7 @@ def build_result(
     targets: tuple[Target, ...],
     record: dict,
     wall_time_s: float,
+    false_finds: Sequence[dict] = (),
     extra: dict | None = None,
 ) -> dict:
     """The ``result.json`` dict of one run from the coordinator's ``record``."""
@@ -104,9 +112,11 @@ def build_result(
                 "time_s": d["time"],
                 "region": None if d["region"] is None else ids[d["region"]],
                 "utilities": d["scores"],
+                "fallback": d["fallback"],
             }
             for d in record["decisions"]
         ],
+        "false_finds": [dict(f) for f in false_finds],
         "events": record["events"],
         "map_resets": record["map_resets"],
         "final_map": record["final_map"],
@@ -135,8 +145,10 @@ def summary_line(result: dict) -> str:
         if result["all_found"]
         else f"{result['outcome']} at {result['end_time_s'] or 0:.1f} s"
     )
+    false = len(result.get("false_finds", ()))
     return (
         f"{result['world']['name']} {cfg['strategy']['name']} seed {cfg['seed']} "
         f"({result['simulator']}, {cfg['robots']} robots): {found}/{len(result['targets'])} "
-        f"targets, {what}, {len(result['regions_covered'])} regions covered"
+        f"targets, {what}, {len(result['regions_covered'])} regions covered, "
+        f"{false} false find{'' if false == 1 else 's'}"
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 from mjsearch.robot.model import ROBOT_RADIUS_M
-from mjsearch.sim.config import RunConfig
+from mjsearch.sim.config import ConfigError, RunConfig
 from mjsearch.sim.graph import EpisodeResult, run_episode
 from mjsearch.sim.result import build_result
 from mjsearch.sim.search_world import (
@@ -39,9 +39,15 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
 def run_graph(config: RunConfig) -> dict:
     """One region-level episode (``--sim graph``); returns the result dict."""
     start = time.perf_counter()
+    if config.obstacles:
+        raise ConfigError(
+            "obstacles: the graph simulator has no obstacles unknown to the robots; "
+            "use --sim full, or --obstacles 0"
+        )
     world = load_world(config.world)
     world.validate(n_robots=config.robots, robot_radius=ROBOT_RADIUS_M)
-    episode = graph_episode(prepare(world), config)
+    config.check_world(len(world.regions))
+    episode = graph_episode(prepare(world, n_robots=config.robots), config)
     return build_result(
         config=config,
         world=world,

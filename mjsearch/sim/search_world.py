@@ -16,7 +16,8 @@ from mjsearch.planning.regions import RegionTables, ViewModel, build_tables, reg
 from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.graph import TimeModel
 from mjsearch.sim.targets import TARGET_CLEARANCE_M, Target
-from mjsearch.world.palette import TARGET_COLORS, color_of
+from mjsearch.world.errors import WorldError
+from mjsearch.world.palette import TARGET_COLORS
 from mjsearch.world.semantics import World
 
 TARGET_RADIUS_M = 0.15
@@ -40,9 +41,13 @@ class SearchWorld:
     tables: RegionTables
     floor_points: tuple[np.ndarray, ...]
     """Per region, ``(K, 2)`` candidate target centres (m), SEARCH_SPEC clearance kept."""
+    starts: tuple[int, ...] = (0,)
+    """Spawn indices the tables were built from: the lowest-index team spawn of each
+    component of the free space that the team stands in."""
 
     def time_model(self, n_robots: int) -> TimeModel:
-        """``TimeModel`` for the first ``n_robots`` spawns."""
+        """``TimeModel`` for the first ``n_robots`` spawns (the team ``prepare`` was
+        given, or a smaller one)."""
         spawns = self.world.spawns[:n_robots]
         return TimeModel(
             spawn_travel=np.stack([self.tables.travel_from(s.x, s.y) for s in spawns]),
@@ -93,44 +98,90 @@ def palette_for(n_targets: int) -> list[str]:
 def fixed_targets(world: World) -> list[Target] | None:
     """The world's own ``target/<name>`` geoms as targets, or None when it has none.
 
+    A fixed target must stand where a sampled target could (``target_floor_points``):
+    its cell keeps ``TARGET_RADIUS_M + TARGET_CLEARANCE_M`` from every wall and
+    obstacle of the robots' map, and it keeps ``min(SPAWN_CLEARANCE_M)`` from every
+    spawn point. Doors are not checked.
+
     Raises:
-        ValueError: a fixed target's colour is not a palette colour, or it stands
-            outside every region.
+        WorldError: a fixed target's colour is not a palette colour or is another
+            target's, it stands in no region, or it breaks the clearance above.
     """
     if not world.fixed_targets:
         return None
+    placed = world.fixed_target_colours()
+    grid = world.grid(robot_radius=ROBOT_RADIUS_M)
+    keep_off = TARGET_CLEARANCE_M + TARGET_RADIUS_M
+    spawn_keep_off = min(SPAWN_CLEARANCE_M)
     out = []
-    for k, t in enumerate(world.fixed_targets):
-        colour = color_of(t.rgba)
-        if colour is None:
-            raise ValueError(
-                f"{world.path}: target/{t.name}: rgba {t.rgba} is not a target colour; "
-                f"use one of {list(TARGET_COLORS)}"
+    for k, (t, colour, region) in enumerate(placed):
+        x, y = (float(v) for v in t.position[:2])
+        element = f"target/{t.name}"
+        clearance = float(grid.lookup(grid.clearance, np.array([x]), np.array([y]), 0.0)[0])
+        if clearance <= keep_off:
+            raise WorldError(
+                world.path,
+                element,
+                f"the target at ({x:.2f}, {y:.2f}) stands {clearance:.2f} m from a wall or "
+                f"obstacle; a target keeps more than {keep_off:.2f} m (its radius "
+                f"{TARGET_RADIUS_M} m + {TARGET_CLEARANCE_M} m clearance): move it into open floor",
             )
-        x, y = t.position[:2]
-        region = world.region_at(x, y)
-        if region is None:
-            raise ValueError(f"{world.path}: target/{t.name}: ({x:.2f}, {y:.2f}) is in no region")
-        out.append(Target(k, region, (float(x), float(y)), colour))
+        for s in world.spawns:
+            d = float(np.hypot(x - s.x, y - s.y))
+            if d < spawn_keep_off:
+                raise WorldError(
+                    world.path,
+                    element,
+                    f"the target at ({x:.2f}, {y:.2f}) stands {d:.2f} m from spawn/{s.index}; "
+                    f"a target keeps at least {spawn_keep_off} m from every spawn point so "
+                    "that the robots can leave: move the target or the spawn",
+                )
+        out.append(Target(k, region, (x, y), colour))
     return out
 
 
 _CACHE: dict = {}
+_FLOOR: dict = {}
 
 
-def prepare(world: World, view: ViewModel = DEFAULT_VIEW) -> SearchWorld:
-    """The :class:`SearchWorld` of ``world`` (cached per file and view model)."""
-    key = (str(world.path.resolve()), world.path.stat().st_mtime_ns, view)
+def prepare(
+    world: World, view: ViewModel = DEFAULT_VIEW, *, n_robots: int | None = None
+) -> SearchWorld:
+    """The :class:`SearchWorld` of ``world`` for a team of ``n_robots`` (robot ``k``
+    at ``spawn/k``; None: one robot per spawn site), checked first.
+
+    The tables are built from the lowest-index team spawn of each component the
+    team stands in (SearchWorld.starts): entries from spawn 0 where it reaches,
+    coverage over the union of those components. They are cached per file, view
+    model and those spawns, so teams whose spawns lie in the same components share
+    one table.
+
+    Raises:
+        WorldError: the world breaks a rule for this team (``World.validate``) or
+            a fixed target breaks one (``fixed_targets``).
+    """
+    n = len(world.spawns) if n_robots is None else n_robots
+    if n < 1:
+        raise ValueError(f"a team has at least one robot, got n_robots = {n}")
+    world.validate(n_robots=n, robot_radius=ROBOT_RADIUS_M)
+    fixed_targets(world)
+    grid = world.grid(robot_radius=ROBOT_RADIUS_M)
+    team = world.spawns[:n]
+    cells = [grid.world_to_cell(s.x, s.y) for s in team]
+    starts = tuple(team[k].index for k in grid.first_of_each_component(cells))
+    file_key = (str(world.path.resolve()), world.path.stat().st_mtime_ns)
+    key = (*file_key, view, starts)
     if key not in _CACHE:
-        grid = world.grid(robot_radius=ROBOT_RADIUS_M)
-        s = world.spawns[0]
+        if file_key not in _FLOOR:
+            _FLOOR[file_key] = target_floor_points(world, grid)
+        spawns = [world.spawns[k] for k in starts]
         tables = build_tables(
             grid,
             world.region_ids,
             [r.boxes for r in world.regions],
-            (s.x, s.y),
+            [(s.x, s.y) for s in spawns],
             [r.entry for r in world.regions],
             view,
         )
-        _CACHE[key] = SearchWorld(world, grid, tables, target_floor_points(world, grid))
+        _CACHE[key] = SearchWorld(world, grid, tables, _FLOOR[file_key], starts)
     return _CACHE[key]

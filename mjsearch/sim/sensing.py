@@ -9,9 +9,6 @@ same detections, so the same run:
 - :class:`InlineSensing` renders, detects and records in this process; the
   software rasteriser fills a frame on its own threads while the physics and
   the navigators go on.
-
-Either way the recorder is reached through a :class:`RecorderProxy`, and each
-frame is recorded at its own time, before the calls made after it was taken.
 - :class:`SidecarSensing` does all three in a second process (the *sidecar*),
   beside the physics and navigation: it receives, per camera tick, the
   kinematic state the renderer reads (``RENDER_STATE``, copied from the
@@ -20,9 +17,16 @@ frame is recorded at its own time, before the calls made after it was taken.
   recorder's other calls are queued in this process and sent with the next
   camera tick (:class:`RecorderProxy`).
 
+Either way the recorder is reached through a :class:`RecorderProxy`, and each
+frame is recorded at its own time, before the calls made after it was taken.
+
 The sidecar ignores SIGINT and SIGTERM: the episode stops on them and closes the
 recorder through it. If this process dies, the sidecar sees its pipe close,
-closes the recorder (so the MCAP keeps what was logged) and exits.
+closes the recorder (so the MCAP keeps what was logged) and exits. A sidecar
+that is alive but does not answer (or read) within ``REPLY_TIMEOUT_S`` is
+killed and a :class:`SensingError` raised, so a hung sidecar cannot stall the
+run. Closing, which an exception often causes, never replaces that exception
+with an error of its own (:func:`_closing`).
 """
 
 from __future__ import annotations
@@ -32,11 +36,13 @@ import os
 import pickle
 import signal
 import socket
+import struct
 import subprocess
 import sys
+import time
 import traceback
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
@@ -62,6 +68,12 @@ RENDER_STATE = (
 
 STARTUP_TIMEOUT_S = 120.0
 """How long the sidecar may take to start (import, GL context) before it counts as dead."""
+
+REPLY_TIMEOUT_S = 60.0
+"""How long (s) the episode waits for any later answer of the sidecar (a camera tick's
+detections, the recorder closed), or for it to read a message or exit, before it counts
+as hung and is killed. A software-rendered tick takes well under a second; closing the
+recorder, which first records the calls held back and finishes the video, a few."""
 
 SIDECAR_NICENESS = 5
 """How much lower the sidecar's scheduling priority is than the episode's (``os.nice``);
@@ -95,7 +107,23 @@ def set_render_state(data: mujoco.MjData, state: bytes) -> None:
 
 
 class SensingError(RuntimeError):
-    """The sidecar failed (its message says how) or is gone."""
+    """The sidecar failed (its message says how), is gone or hung."""
+
+
+@contextlib.contextmanager
+def _closing(what: str) -> Iterator[None]:
+    """Run a closing step; if it was entered while an exception is being handled (an
+    ``except`` or ``finally`` block, an ``__exit__``: the close was caused by that
+    exception), an error of the step goes onto that exception as a note instead of
+    replacing it."""
+    cause = sys.exc_info()[1]
+    try:
+        yield
+    except Exception as exc:
+        if cause is None:
+            raise
+        if exc is not cause:
+            cause.add_note(f"{what} failed too: {type(exc).__name__}: {exc}")
 
 
 def open_recorder(recorder: dict[str, Any], video: dict[str, Any] | None):
@@ -170,22 +198,25 @@ class InlineSensing:
             self._held.append(_pack(name, args, kwargs))
 
     def close_recorder(self) -> None:
-        """Make the waiting calls (frames still pending are not recorded) and close."""
+        """Make the waiting calls (frames still pending are not recorded) and close; an
+        error while an exception is handled goes onto it as a note (:func:`_closing`)."""
         if self._recorder is None:
             return
-        try:
-            self._release()
-        finally:
-            rec, self._recorder = self._recorder, None
-            rec.close()
+        with _closing("closing the recorder"):
+            try:
+                self._release()
+            finally:
+                rec, self._recorder = self._recorder, None
+                rec.close()
 
     def close(self) -> None:
-        """Close the recorder and free the renderers (idempotent)."""
+        """Close the recorder and free the renderers (idempotent; :func:`_closing`)."""
         self._pending = None
-        try:
-            self.close_recorder()
-        finally:
-            self._pool.close()
+        with _closing("closing the sensing"):
+            try:
+                self.close_recorder()
+            finally:
+                self._pool.close()
 
     def _release(self) -> None:
         held, self._held = self._held, []
@@ -200,18 +231,28 @@ class SidecarSensing:
         model: the episode's compiled model (the sidecar gets a copy).
         config: the cameras' settings.
         slots: renderers to keep, one per robot.
+        reply_timeout_s: how long the sidecar may take to answer, read or exit (s)
+            before it is killed as hung; None: ``REPLY_TIMEOUT_S``.
 
     Raises:
         ValueError: the model has tendons, flexes or skins, whose render state the
             sidecar does not copy (use :class:`InlineSensing`).
+        SensingError: the sidecar did not start.
     """
 
-    def __init__(self, model: mujoco.MjModel, config: CameraConfig, slots: int) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        config: CameraConfig,
+        slots: int,
+        reply_timeout_s: float | None = None,
+    ) -> None:
         if model.ntendon or model.nflex or model.nskin:
             raise ValueError(
                 "the sidecar copies the poses of bodies, geoms, cameras and lights only; "
                 "this world has tendons, flexes or skins: run with --no-sidecar"
             )
+        self._timeout = REPLY_TIMEOUT_S if reply_timeout_s is None else float(reply_timeout_s)
         # A fresh interpreter (its own GL), started without re-running the caller's
         # main module (as multiprocessing's spawn would), on a socket pair.
         ours, theirs = socket.socketpair()
@@ -230,9 +271,14 @@ class SidecarSensing:
         self._calls: list[tuple[str, tuple, dict]] = []
         self._recording = False
         self._closed = False
+        self._failure: SensingError | None = None  # the sidecar died or hung: raised again
+        self._io_timeout = self._timeout  # s, see _set_io_timeout
         try:
+            # The model goes while the sidecar imports: allow that long to read it.
+            self._set_io_timeout(max(STARTUP_TIMEOUT_S, self._timeout))
             self._send(("init", pickle.dumps(model), config, slots))
             self._reply("ready", timeout=STARTUP_TIMEOUT_S)
+            self._set_io_timeout(self._timeout)
         except BaseException:
             self.close()
             raise
@@ -247,7 +293,8 @@ class SidecarSensing:
         self._pending = True
 
     def collect(self) -> tuple[float, list[Seen]] | None:
-        """The detections of the last :meth:`shoot` (waits for them), or None."""
+        """The detections of the last :meth:`shoot` (waits for them, at most the reply
+        timeout), or None."""
         if not self._pending:
             return None
         self._pending = False
@@ -276,58 +323,87 @@ class SidecarSensing:
 
     def close_recorder(self) -> None:
         """Send the queued calls and close the recorder; returns when the file is closed
-        (frames still pending are recorded, their detections dropped)."""
+        (frames still pending are recorded, their detections dropped). An error while an
+        exception is handled goes onto it as a note (:func:`_closing`)."""
         if not self._recording:
             return
         self._recording = False
-        self.collect()  # a reply due first
-        self._send(("close", self._take_calls()))
-        self._reply("closed")
+        with _closing("closing the recorder"):
+            self.collect()  # a reply due first
+            self._send(("close", self._take_calls()))
+            self._reply("closed")
 
     # -- lifecycle ----------------------------------------------------------------------
     def close(self) -> None:
-        """Close the recorder if open, stop the sidecar (idempotent)."""
+        """Close the recorder if open, stop the sidecar (idempotent). Takes at most about
+        the reply timeout (a hung sidecar is killed); a sidecar that failed before (its
+        error raised then) is only stopped. An error while an exception is handled goes
+        onto it as a note (:func:`_closing`)."""
         if self._closed:
             return
         self._closed = True
-        try:
-            self.close_recorder()
-            self.collect()
-            self._send(("exit",))
-        except SensingError:
-            pass  # gone already
-        finally:
-            self._conn.close()
+        with _closing("closing the sensing"):
             try:
-                self._process.wait(timeout=30.0)
-            except subprocess.TimeoutExpired:
-                self._process.kill()
-                self._process.wait()
+                if self._failure is None:
+                    self.close_recorder()  # its errors are raised: the recording is at stake
+                    with contextlib.suppress(SensingError):  # nothing to lose: stopped below
+                        self.collect()
+                        self._send(("exit",))
+            finally:
+                self._stop()
+
+    def _stop(self) -> None:
+        """Close the pipe, let the sidecar exit (at most the reply timeout), else kill it."""
+        self._conn.close()
+        try:
+            self._process.wait(timeout=self._timeout)
+        except subprocess.TimeoutExpired:
+            self._process.kill()
+            self._process.wait()
 
     # -- pipe ---------------------------------------------------------------------------
     def _take_calls(self) -> list[tuple[str, tuple, dict]]:
         calls, self._calls = self._calls, []
         return calls
 
+    def _set_io_timeout(self, seconds: float) -> None:
+        """Bound each blocking write to (and read from) the pipe to ``seconds``: a
+        sidecar that stops reading makes a send fail (``BlockingIOError``), not hang."""
+        self._io_timeout = seconds
+        whole = int(seconds)
+        timeval = struct.pack("ll", whole, int((seconds - whole) * 1e6))
+        with socket.socket(fileno=os.dup(self._conn.fileno())) as sock:
+            for option in (socket.SO_SNDTIMEO, socket.SO_RCVTIMEO):
+                sock.setsockopt(socket.SOL_SOCKET, option, timeval)
+
     def _send(self, message: tuple) -> None:
+        if self._failure is not None:
+            raise self._failure
         try:
             self._conn.send(message)
-        except (BrokenPipeError, ConnectionResetError, OSError) as exc:
+        except BlockingIOError:  # not read within the timeout (SO_SNDTIMEO)
+            raise self._hung(self._io_timeout) from None
+        except OSError as exc:  # BrokenPipeError, ConnectionResetError, ...
             raise self._gone(exc) from None
 
     def _reply(self, kind: str, timeout: float | None = None):
         """The sidecar's next answer, which must be ``kind``; raises what it sent as an
-        error, or ``SensingError`` if it died or did not answer within ``timeout`` s."""
-        waited = 0.0
+        error, or ``SensingError`` if it died or did not answer within ``timeout`` s
+        (None: the reply timeout), after killing it."""
+        if self._failure is not None:
+            raise self._failure
+        timeout = self._timeout if timeout is None else timeout
+        deadline = time.monotonic() + timeout
         try:
-            while not self._conn.poll(1.0):
-                waited += 1.0
+            while not self._conn.poll(min(1.0, max(0.0, deadline - time.monotonic()))):
                 if self._process.poll() is not None:
                     raise EOFError("the sidecar exited")
-                if timeout is not None and waited >= timeout:
-                    raise SensingError(f"the sidecar did not answer within {timeout:.0f} s")
+                if time.monotonic() >= deadline:
+                    raise self._hung(timeout)
             got = self._conn.recv()
-        except (EOFError, ConnectionResetError, OSError) as exc:
+        except BlockingIOError:  # a message begun but not finished (SO_RCVTIMEO)
+            raise self._hung(timeout) from None
+        except (EOFError, OSError) as exc:
             raise self._gone(exc) from None
         if got[0] == "error":
             raise got[1]
@@ -335,14 +411,25 @@ class SidecarSensing:
             raise SensingError(f"the sidecar answered {got[0]!r} where {kind!r} was due")
         return got[1]
 
+    def _hung(self, timeout: float) -> SensingError:
+        """Kill the sidecar, which is alive but did not respond; the error to raise."""
+        self._process.kill()
+        self._process.wait()
+        self._failure = SensingError(
+            f"the sidecar did not respond within {timeout:g} s and was killed (hung, or too "
+            "slow for this machine); run again with --no-sidecar to render in this process"
+        )
+        return self._failure
+
     def _gone(self, exc: BaseException) -> SensingError:
         with contextlib.suppress(subprocess.TimeoutExpired):
             self._process.wait(timeout=5.0)
         code = self._process.returncode
-        return SensingError(
+        self._failure = SensingError(
             f"the sidecar process is gone (exit code {code}, {type(exc).__name__}); "
             "run again with --no-sidecar to see the error in this process"
         )
+        return self._failure
 
 
 class RecorderProxy:

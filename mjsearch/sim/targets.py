@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from mjsearch.planning.probability import validate_prior
+from mjsearch.sim.config import ConfigError
 
 TARGET_CLEARANCE_M = 0.4
 """Minimum distance between targets, walls and doors (SEARCH_SPEC), m."""
@@ -84,7 +85,8 @@ def sample_targets(
     Inter-target clearance is exact rejection sampling: the point is drawn
     uniformly among the region's candidates that keep ``min_separation`` from
     the targets already placed. If none does, the region is redrawn from ``q``
-    (at most ``MAX_REGION_DRAWS`` times; a ``ValueError`` after that).
+    (at most ``MAX_REGION_DRAWS`` times; a ``ConfigError`` after that: the world
+    cannot hold that many targets).
     """
     p = validate_prior(prior)
     n_regions = p.shape[0]
@@ -119,9 +121,9 @@ def sample_targets(
                 pt = cand[rng.integers(cand.shape[0])]
                 break
         else:
-            raise ValueError(
-                f"could not place target {k} {min_separation} m from the others in "
-                f"{MAX_REGION_DRAWS} region draws; give more floor points or fewer targets"
+            raise ConfigError(
+                f"targets: could not place target {k} of {n_targets} {min_separation} m from "
+                f"the others in {MAX_REGION_DRAWS} region draws; run fewer targets"
             )
         placed.append(Target(k, region, (float(pt[0]), float(pt[1])), str(palette[k])))
         xy = np.vstack([xy, pt[None, :]])

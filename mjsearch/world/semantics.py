@@ -22,6 +22,7 @@ import numpy as np
 from mjsearch.paths import WORLDS_DIR
 from mjsearch.planning.grid import Box, GridMap
 from mjsearch.world.errors import WorldError
+from mjsearch.world.palette import TARGET_COLORS, color_of
 from mjsearch.world.rasterize import footprint_bounds, geom_footprint, grid_from_footprints
 
 PRIOR_TOLERANCE = 1e-6
@@ -90,6 +91,9 @@ class World:
     unknown_obstacle_geoms: tuple[int, ...]
     fixed_targets: tuple[FixedTarget, ...]
     info: str
+    lookalikes: tuple[tuple[str, str], ...] = ()
+    """``(geom, colour)`` of every visible geom other than a target whose colour the
+    detector would take for a target colour (see :meth:`lookalike_warnings`)."""
     _grids: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -147,11 +151,66 @@ class World:
         return self._grids[key]
 
     def region_at(self, x: float, y: float) -> int | None:
-        """Index of the region whose boxes hold the point ``(x, y)`` (m), or None."""
+        """Index of the region whose boxes hold the point ``(x, y)`` (m), or None.
+
+        Boxes are half-open, ``[xmin, xmax) × [ymin, ymax)`` as in ``box_mask``, so a
+        point on a boundary that two regions share belongs to one of them, the one
+        above or to the right of it, whose mask holds the cell beyond the boundary.
+        """
         for j, region in enumerate(self.regions):
-            if any(b[0] <= x <= b[2] and b[1] <= y <= b[3] for b in region.boxes):
+            if any(b[0] <= x < b[2] and b[1] <= y < b[3] for b in region.boxes):
                 return j
         return None
+
+    def fixed_target_colours(self) -> list[tuple[FixedTarget, str, int]]:
+        """Each fixed target with its palette colour name and its region index.
+
+        Raises:
+            WorldError: a target whose colour is not a palette colour, that stands
+                in no region, or that shares its colour with another target (the
+                detector tells targets apart by colour).
+        """
+        out: list[tuple[FixedTarget, str, int]] = []
+        owner: dict[str, FixedTarget] = {}
+        for t in self.fixed_targets:
+            element = f"target/{t.name}"
+            colour = color_of(t.rgba)
+            if colour is None:
+                rgba = " ".join(f"{v:g}" for v in t.rgba)
+                raise WorldError(
+                    self.path,
+                    element,
+                    f'rgba "{rgba}" is not a target colour; give it the rgba of one of '
+                    f"{', '.join(TARGET_COLORS)} (mjsearch.world.palette.TARGET_COLORS)",
+                )
+            if colour in owner:
+                raise WorldError(
+                    self.path,
+                    f"target/{owner[colour].name} and {element}",
+                    f"both are {colour}, but the detector tells targets apart by colour; "
+                    f"give each fixed target its own colour, one of {', '.join(TARGET_COLORS)}",
+                )
+            owner[colour] = t
+            x, y = t.position[:2]
+            region = self.region_at(x, y)
+            if region is None:
+                raise WorldError(
+                    self.path,
+                    element,
+                    f"the target at ({x:.2f}, {y:.2f}) stands in no region; move it into a "
+                    "region/<ID> box or add a region around it",
+                )
+            out.append((t, colour, region))
+        return out
+
+    def lookalike_warnings(self) -> list[str]:
+        """One line per geom a camera would take for a target (its colour lies in a
+        target colour's detector band): a source of false finds."""
+        return [
+            f"{self.path}: geom {name!r} looks {colour} to the target detector; the "
+            "robots may report it as a target (a false find): give it another colour"
+            for name, colour in self.lookalikes
+        ]
 
     def region_masks(self, grid: GridMap) -> np.ndarray:
         """``(J, rows, cols)`` bool: cells whose centre lies in each region."""
@@ -160,9 +219,15 @@ class World:
     def validate(self, n_robots: int = 1, robot_radius: float = DEFAULT_ROBOT_RADIUS_M) -> None:
         """Check the rules that depend on the team: spawns and reachability.
 
+        The free space the team can reach is the union of the components of its
+        spawn cells (``GridMap.reachable_from``, the planner's connectivity), the
+        same rule that the region tables use. Also checks the fixed targets'
+        colours and regions (``fixed_target_colours``).
+
         Raises:
             WorldError: fewer spawns than robots, a spawn inside an obstacle
-                (closer than ``robot_radius`` to one), or an unreachable region.
+                (closer than ``robot_radius`` to one), an unreachable region, or a
+                fixed target that breaks a rule of ``fixed_target_colours``.
         """
         if n_robots > len(self.spawns):
             raise WorldError(
@@ -192,6 +257,7 @@ class World:
                     "no robot can reach this region from the spawn points (with the robot "
                     f"radius {robot_radius:.2f} m); widen its door or remove what blocks it",
                 )
+        self.fixed_target_colours()
 
 
 def resolve_world_path(name_or_path: str | Path) -> Path:
@@ -251,6 +317,7 @@ def read_semantics(model: mujoco.MjModel, path: Path | str) -> World:
         obstacle_geoms=obstacles,
         unknown_obstacle_geoms=unknown,
         fixed_targets=_read_fixed_targets(model, data),
+        lookalikes=_read_lookalikes(model),
         info=_read_info(model),
     )
 
@@ -413,6 +480,30 @@ def _read_fixed_targets(model, data) -> tuple[FixedTarget, ...]:
                 )
             )
     return tuple(targets)
+
+
+RENDERED_GEOM_GROUPS = (0, 1, 2)
+"""Geom groups the robots' cameras render (``CameraConfig.geom_groups``)."""
+_DEFAULT_RGBA = (0.5, 0.5, 0.5, 1.0)
+
+
+def _read_lookalikes(model) -> tuple[tuple[str, str], ...]:
+    """Visible non-target geoms whose colour is in a target colour's detector band."""
+    out = []
+    for g in range(model.ngeom):
+        name = _name(model, _O.mjOBJ_GEOM, g)
+        if name.startswith("target/") or model.geom_group[g] not in RENDERED_GEOM_GROUPS:
+            continue
+        rgba = tuple(float(v) for v in model.geom_rgba[g])
+        mat = int(model.geom_matid[g])
+        if mat >= 0 and np.allclose(rgba, _DEFAULT_RGBA):  # MuJoCo draws the material's
+            rgba = tuple(float(v) for v in model.mat_rgba[mat])
+        if rgba[3] <= 0.0:
+            continue
+        colour = color_of(rgba)
+        if colour is not None:
+            out.append((name or f"#{g}", colour))
+    return tuple(out)
 
 
 def _read_info(model) -> str:

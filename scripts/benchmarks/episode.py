@@ -11,6 +11,7 @@ default); one more run without it shows what the sidecar gains.
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 import time
 from pathlib import Path
@@ -21,20 +22,26 @@ from benchmarks import row
 from mjsearch.perception.camera import CameraConfig
 from mjsearch.robot.model import CAMERA
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import Episode, EpisodeOptions
-from mjsearch.sim.full_run import Outputs, run_full
+from mjsearch.sim.episode import Episode
+from mjsearch.sim.full_run import run_full
 
-CONFIG = RunConfig(world="office_25", sim="full", seed=0)
+CONFIG = RunConfig(world="office_25", sim="full", seed=0, video=False)
 
 
-def _raw_costs(steps: int, frames: int) -> tuple[float, float]:
-    """Seconds of bare ``mj_step`` × ``steps`` and bare renders × ``frames``."""
-    with Episode(CONFIG, EpisodeOptions(sidecar=False)) as episode:
+def _raw_costs(steps: int, frames: int) -> tuple[float, float, float]:
+    """Seconds of bare ``mj_step`` × ``steps``, bare renders × ``frames``, and the
+    episode's stepping (one ``mj_step`` at a time, touches counted after each) ×
+    ``steps``."""
+    with Episode(dataclasses.replace(CONFIG, sidecar=False)) as episode:
         model, data = episode.model, episode.data
         n = min(steps, 20000)
         start = time.perf_counter()
         mujoco.mj_step(model, data, nstep=n)
         step_s = (time.perf_counter() - start) / n
+        start = time.perf_counter()
+        for _ in range(n // episode.substeps):
+            episode._step()
+        counted_s = (time.perf_counter() - start) / (n // episode.substeps * episode.substeps)
         config = CameraConfig()
         with config.context_quality(model):
             renderer = mujoco.Renderer(model, config.height, config.width)
@@ -47,7 +54,7 @@ def _raw_costs(steps: int, frames: int) -> tuple[float, float]:
                 renderer.update_scene(data, f"robot_{i % 2}/{CAMERA}", option)
                 renderer.render()
             frame_s = (time.perf_counter() - start) / m
-    return step_s * steps, frame_s * frames
+    return step_s * steps, frame_s * frames, counted_s * steps
 
 
 def run(quick: bool) -> list[dict]:
@@ -60,12 +67,22 @@ def run(quick: bool) -> list[dict]:
             ("recording on, no sidecar", True, False),
         ):
             out = Path(tmp) / label.replace(" ", "_").replace(",", "")
-            outputs = Outputs(record=record, video=False, progress=False)
-            runs[label] = run_full(CONFIG, EpisodeOptions(sidecar=sidecar), outputs, out)
+            config = dataclasses.replace(CONFIG, record=record, sidecar=sidecar)
+            runs[label] = run_full(config, out)
     steps = runs["recording on"]["full"]["physics_steps"]
     frames = runs["recording on"]["full"]["camera_frames"]
-    step_s, render_s = _raw_costs(steps, frames)
+    step_s, render_s, counted_s = _raw_costs(steps, frames)
     raw = step_s + render_s
+    rows.append(
+        row(
+            "stepping with touches counted every step / bare mj_step(nstep)",
+            counted_s / step_s,
+            "ratio",
+            None,
+            f"{steps} steps: {counted_s:.1f} s against {step_s:.1f} s "
+            f"({1e6 * (counted_s - step_s) / steps:.1f} µs a step)",
+        )
+    )
     for label, result in runs.items():
         sim = result["full"]["sim_time_s"]
         wall = sim / result["real_time_factor"]

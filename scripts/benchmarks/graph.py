@@ -17,7 +17,7 @@ from mjsearch.world.semantics import load_world
 def run(quick: bool) -> list[dict]:
     world = load_world("office_40")
     start = time.perf_counter()
-    search_world = prepare(world)
+    search_world = prepare(world, n_robots=2)
     tables_s = time.perf_counter() - start
     rows = [
         row(
@@ -32,7 +32,7 @@ def run(quick: bool) -> list[dict]:
         strategy = StrategyConfig(name=name)
         times = []
         for seed in range(5 if quick else 20):
-            config = RunConfig(world="office_40", seed=seed, strategy=strategy)
+            config = RunConfig(world="office_40", sim="graph", seed=seed, strategy=strategy)
             t0 = time.perf_counter()
             graph_episode(search_world, config)
             times.append(time.perf_counter() - t0)
@@ -52,23 +52,25 @@ def run(quick: bool) -> list[dict]:
 def _search_times(quick: bool) -> list[dict]:
     """Mean search time over 35 seeds on office_25 (the paper's Fig. 5.2 point J = 25)."""
     world = load_world("office_25")
-    search_world = prepare(world)
+    search_world = prepare(world, n_robots=2)
     rows = []
     variants = [
         ("RS", {}),
         ("PB", {}),
         ("DPE", {}),
+        # SEARCH_SPEC's literal reading (RS/PB choose from E, DPE h = 1), then DPE's variants.
+        ("RS", {"coordination": "none"}),
+        ("PB", {"coordination": "none"}),
         ("DPE", {"coordination": "none"}),
+        ("DPE", {"coordination": "closer"}),
         ("DPE", {"coordination": "exclusive"}),
-        # Our variant for RS and PB (not SEARCH_SPEC): leave regions others have chosen.
-        ("RS", {"coordination": "exclusive"}),
-        ("PB", {"coordination": "exclusive"}),
     ]
     for name, extra in variants if not quick else variants[:3]:
         strategy = StrategyConfig(name=name, **extra)
         times = [
             graph_episode(
-                search_world, RunConfig(world="office_25", seed=seed, strategy=strategy)
+                search_world,
+                RunConfig(world="office_25", sim="graph", seed=seed, strategy=strategy),
             ).search_time
             for seed in range(35)
         ]

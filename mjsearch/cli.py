@@ -289,6 +289,68 @@ def _run(args: argparse.Namespace) -> int:
     return 130 if result["outcome"] == "interrupted" else 0
 
 
+def seed_range(text: str) -> tuple[int, ...]:
+    """argparse type: ``A-B`` (inclusive) or ``A``, integers ≥ 0."""
+    from mjsearch.experiments.spec import ExperimentError, parse_seeds
+
+    try:
+        return parse_seeds(text, "--seeds")
+    except ExperimentError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--seeds: ")) from None
+
+
+def _experiment_list(args: argparse.Namespace) -> int:
+    from mjsearch.experiments.spec import bundled_experiments, load_experiment
+
+    for name in bundled_experiments():
+        experiment = load_experiment(name)
+        runs = len(experiment.runs())
+        print(f"{name:<14}{runs:>6} runs  {experiment.description}")
+    return 0
+
+
+def _experiment_run(args: argparse.Namespace) -> int:
+    from mjsearch.experiments.batch import run_batch
+    from mjsearch.experiments.spec import load_experiment
+    from mjsearch.paths import LOGS_DIR
+
+    experiment = load_experiment(args.experiment)
+    sim = args.sim or experiment.sim
+    out = args.out or LOGS_DIR / "experiments" / experiment.name / sim
+    worlds = tuple(w for w in args.worlds.split(",") if w) if args.worlds else None
+    summary = run_batch(
+        experiment,
+        out,
+        sim=sim,
+        seeds=args.seeds,
+        worlds=worlds,
+        jobs=args.jobs,
+        executor=args.executor,
+        ray_address=args.ray_address,
+        retry_errors=args.retry_errors,
+    )
+    print(
+        f"{experiment.name} ({sim}): {summary.finished} runs finished this session "
+        f"({summary.errors} errors), {summary.skipped} already in runs.csv, "
+        f"{summary.total} in the grid; {summary.wall_time_s:.0f} s"
+    )
+    print(f"wrote {out}/runs.csv")
+    if summary.interrupted:
+        print("mjsearch: interrupted; run the same command again to resume", file=sys.stderr)
+        return 130
+    return 1 if summary.errors else 0
+
+
+def _experiment_report(args: argparse.Namespace) -> int:
+    from mjsearch.experiments.report import write_report
+
+    for folder in args.dirs:
+        if not (folder / "runs.csv").is_file():
+            raise UserError(f"{folder}: no runs.csv; give the --out folder of an experiment run")
+    print(f"wrote {write_report(args.dirs, args.output)}")
+    return 0
+
+
 def _video(args: argparse.Namespace) -> int:
     from mjsearch.record.mcap_recorder import METADATA_NAME
     from mjsearch.record.readback import read_metadata
@@ -439,6 +501,35 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.set_defaults(func=_run)
 
+    experiment = sub.add_parser("experiment", help="batches of runs from experiment files")
+    exp_sub = experiment.add_subparsers(
+        dest="experiment_command", required=True, parser_class=_Parser
+    )
+    listing = exp_sub.add_parser("list", help="the bundled experiments")
+    listing.set_defaults(func=_experiment_list)
+    batch = exp_sub.add_parser(
+        "run",
+        help="run an experiment's grid (resumable: the same --out skips finished runs)",
+    )
+    batch.add_argument("experiment", help="bundled experiment name (fig5_2) or a TOML path")
+    batch.add_argument("--sim", choices=["graph", "full"], help="override the file's simulator")
+    batch.add_argument("--seeds", type=seed_range, metavar="A-B", help="override the seeds")
+    batch.add_argument("--worlds", metavar="W,W", help="only these of the file's worlds")
+    batch.add_argument("--jobs", type=positive_int, help="worker processes (default: cores)")
+    batch.add_argument("--executor", choices=["local", "ray"], default="local")
+    batch.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster")
+    batch.add_argument(
+        "--retry-errors", action="store_true", help="run again the runs that ended in an error"
+    )
+    batch.add_argument(
+        "--out", type=Path, help="output folder (default logs/experiments/<name>/<sim>/)"
+    )
+    batch.set_defaults(func=_experiment_run)
+    report = exp_sub.add_parser("report", help="report.md with figures and statistics")
+    report.add_argument("dirs", type=Path, nargs="+", metavar="DIR", help="batch folders")
+    report.add_argument("-o", "--output", type=Path, help="folder for the report (default DIR)")
+    report.set_defaults(func=_experiment_report)
+
     video = sub.add_parser("video", help="render the run video from a recorded MCAP alone")
     video.add_argument("mcap", type=Path, help="run.mcap of a full run")
     video.add_argument("-o", "--output", type=Path, required=True, help="MP4 file to write")
@@ -455,6 +546,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         import_mujoco()  # a broken MUJOCO_GL fails here, with its one-line fix
+        from mjsearch.experiments.spec import ExperimentError
         from mjsearch.sim.config import ConfigError
         from mjsearch.sim.sensing import SensingError
         from mjsearch.world.errors import WorldError
@@ -463,7 +555,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     try:
         return args.func(args)
-    except (WorldError, ConfigError, UserError, GLUnavailable) as exc:
+    except (WorldError, ConfigError, ExperimentError, UserError, GLUnavailable) as exc:
         print(f"mjsearch: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except SensingError as exc:  # the machine's rendering failed: not a usage error

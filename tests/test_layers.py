@@ -16,6 +16,8 @@ ALLOWED = {
     "robot": {"world", "planning", "gl", "paths"},
     "perception": {"world", "planning", "gl", "paths"},
     "record": {"world", "planning", "perception", "gl", "paths"},
+    "sim": {"robot", "perception", "record", "world", "planning", "gl", "paths"},
+    "experiments": {"sim", "robot", "perception", "record", "world", "planning", "gl", "paths"},
 }
 PLANNING_THIRD_PARTY = {"numpy", "scipy", "networkx"}
 

@@ -21,7 +21,7 @@ from mjsearch.sim.result import WALL_CLOCK_FIELDS
 BAD = [
     ["--seed", "-1"],
     ["--seed", "x"],
-    ["--targets", "500"],
+    ["--world", "office_06", "--targets", "500"],
     ["--targets", "0"],
     ["--world", "office_25", "--horizon", "25"],
     ["--robots", "0"],
@@ -56,10 +56,12 @@ def test_user_errors_are_one_line_exit_2_and_leave_no_folder(
     assert not (tmp_path / "x").exists()
 
 
-@pytest.mark.parametrize("bad", [["--targets", "500"], ["--seed", "-1"]])
+@pytest.mark.parametrize(
+    "bad", [["--targets", "500"], ["--seed", "-1"], ["--world", "office_25", "--horizon", "25"]]
+)
 def test_a_user_error_prints_no_traceback(tmp_path, bad):
     proc = subprocess.run(
-        [sys.executable, "-m", "mjsearch.cli", "run", "--sim", "graph", "--world", "office_10"]
+        [sys.executable, "-m", "mjsearch.cli", "run", "--sim", "graph", "--world", "office_06"]
         + [*bad, "--out", str(tmp_path / "x")],
         capture_output=True,
         text=True,

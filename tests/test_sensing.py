@@ -16,7 +16,6 @@ import pytest
 
 from mjsearch.perception.camera import Camera, CameraConfig, RendererPool
 from mjsearch.record import readback
-from mjsearch.sim import sensing as sensing_module
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode
 from mjsearch.sim.full_run import run_full
@@ -281,15 +280,17 @@ def test_an_error_while_closing_keeps_the_error_that_caused_the_close(tmp_path, 
     assert readback.is_complete(path)
 
 
-def test_a_hung_sidecar_at_close_keeps_the_episode_error(monkeypatch, tmp_path):
+def test_a_hung_sidecar_at_close_keeps_the_episode_error(tmp_path):
     """An error in the episode's loop closes its sensing (``Episode.__exit__``): with
     the sidecar hung, the close is bounded (the sidecar killed) and the loop's error is
     the one that propagates, the recorder's failure to close noted on it."""
-    monkeypatch.setattr(sensing_module, "REPLY_TIMEOUT_S", 1.0)
     episode = Episode(RunConfig(world="office_06", sim="full", seed=0))
     process = episode.sensing._process
     try:
         episode.sensing.open_recorder(_recorder_args(tmp_path / "run.mcap"))
+        # A short reply timeout from here on (a loaded machine may take longer to open).
+        episode.sensing._timeout = 1.0
+        episode.sensing._set_io_timeout(1.0)
         os.kill(process.pid, signal.SIGSTOP)
         episode._shoot()  # frames due at close
 

@@ -317,6 +317,14 @@ class RegionTables:
         np.fill_diagonal(out, 0.0)
         return out
 
+    @property
+    def entry_travel(self) -> np.ndarray:
+        """Travel time from region ``n``'s entry point to ``m``'s, s, shape ``(J, J)``
+        (zero diagonal): ``travel_from`` each entry."""
+        out = np.stack([self.travel_from(*p.entry) for p in self.plans])
+        np.fill_diagonal(out, 0.0)
+        return out
+
     def travel_from(self, x: float, y: float, snap_m: float = SNAP_RADIUS_M) -> np.ndarray:
         """``t_n`` from the point ``(x, y)`` (m) to every region's entry, s.
 
@@ -448,3 +456,74 @@ def region_graph(grid: GridMap, region_ids: Sequence[str], boxes: Sequence[Seque
             width_m=float(span),
         )
     return graph
+
+
+def _nearest_in(grid: GridMap, mask: np.ndarray, cell: np.ndarray, radius_m: float):
+    """The cell of ``mask`` nearest to ``cell`` within ``radius_m`` m (ties: lowest
+    ``(row, col)``), ``cell`` itself when in ``mask``; None when there is none."""
+    r, c = int(cell[0]), int(cell[1])
+    if grid.contains(r, c) and mask[r, c]:
+        return np.array([r, c])
+    n = int(np.ceil(radius_m / grid.resolution))
+    r0, c0 = max(r - n, 0), max(c - n, 0)
+    rows, cols = np.nonzero(mask[r0 : r + n + 1, c0 : c + n + 1])
+    if rows.size == 0:
+        return None
+    d = np.hypot(rows + r0 - r, cols + c0 - c) * grid.resolution
+    k = int(np.argmin(d))
+    return np.array([rows[k] + r0, cols[k] + c0]) if d[k] <= radius_m else None
+
+
+def tour_on_map(
+    grid: GridMap, plan: CoveragePlan, free: np.ndarray, snap_m: float = SNAP_RADIUS_M
+) -> tuple[float, Point]:
+    """Length (m) and end point (m) of ``plan``'s tour driven over ``free``, a mask of
+    the same cells as the plan's map (e.g. the cells reachable with obstacles that the
+    plan did not know).
+
+    From the entry through the viewpoints in order, each hop measured as
+    ``plan_coverage`` measures it (wavefront length over ``free``). A viewpoint (or the
+    entry) off ``free`` is moved to the nearest cell of ``free`` within ``snap_m`` m; a
+    viewpoint with no such cell, or cut off, is skipped. On the plan's own ``reachable``
+    mask this gives ``plan.path_length_m`` and ``plan.exit``, bit for bit.
+    """
+    entry = np.array(grid.world_to_cell(*plan.entry))
+    position = _nearest_in(grid, free, entry, snap_m)
+    if position is None:
+        return 0.0, plan.entry
+    length = 0.0
+    end = plan.entry if (position == entry).all() else grid.cell_to_world(*map(int, position))
+    for vp in plan.viewpoints:
+        cell = _nearest_in(grid, free, np.array(grid.world_to_cell(vp.x, vp.y)), snap_m)
+        if cell is None:
+            continue
+        hop = _sub_path_length(grid, position, cell, free)
+        if not np.isfinite(hop):
+            continue
+        length += hop
+        position = cell
+        moved = (cell != np.array(grid.world_to_cell(vp.x, vp.y))).any()
+        end = grid.cell_to_world(*map(int, cell)) if moved else (vp.x, vp.y)
+    return length, end
+
+
+HOP_WINDOW_M = 3.0
+"""Margin (m) round a hop's two ends of the window it is first measured on; the
+value ``_sub_path_length`` uses."""
+
+
+def tour_touched(
+    grid: GridMap, plan: CoveragePlan, changed: np.ndarray, snap_m: float = SNAP_RADIUS_M
+) -> bool:
+    """Whether a cell of ``changed`` (bool, e.g. cells reachable before an obstacle and
+    not after) lies where it could change ``tour_on_map`` of ``plan``: within
+    ``HOP_WINDOW_M + snap_m`` m of the bounding box of its entry and viewpoints. When
+    not, ``tour_on_map`` on the changed map equals the unchanged one (unless a hop was
+    measured on the whole map, its window holding no path).
+    """
+    pts = np.array([plan.entry, *((vp.x, vp.y) for vp in plan.viewpoints)])
+    pad = HOP_WINDOW_M + snap_m + grid.resolution
+    r0, c0 = grid.world_to_cell(pts[:, 0].min() - pad, pts[:, 1].min() - pad)
+    r1, c1 = grid.world_to_cell(pts[:, 0].max() + pad, pts[:, 1].max() + pad)
+    r0, c0 = max(r0, 0), max(c0, 0)
+    return bool(changed[r0 : r1 + 1, c0 : c1 + 1].any())

@@ -7,6 +7,8 @@ wavefront path lengths, or tests build by hand or from points:
 - ``spawn_travel[i, n]``: ``t_n^i`` from robot ``i``'s spawn to region ``n``'s entry;
 - ``inter[n, m]``: ``t_{n→m}`` from the end of ``n``'s coverage plan to ``m``'s entry;
 - ``cover[n]``: ``t_cn``, the duration of ``n``'s coverage plan;
+- ``entry_travel[n, m]`` (optional, zero diagonal): from ``n``'s entry to ``m``'s
+  entry, for the travel bound below (None: that bound is not used);
 - ``detection_samples`` (optional): the position → detection-moment mapping,
   per region a (K, 3) array of rows ``(t [s since coverage start], x [m], y [m])``:
   a target at ``(x, y)`` is detected at the ``t`` of the nearest sample. Fill it
@@ -19,17 +21,42 @@ Targets come from ``mjsearch.sim.targets`` on the run's fresh generator (so
 they match the full run for the same seed); the uniform detection fractions
 (G draws) follow, then the strategies use the same generator.
 
-Where a robot is between places, its travel time to region ``m`` is the
-triangle-inequality bound through the point it left: moving toward its goal
-for ``e`` seconds lowers the goal's time by ``e`` and raises every other by
-``e`` (the robot can always turn back). Perfect detection.
+Where a robot is between places its travel row is a bound, each entry the time of
+a real path: moving toward its goal ``g`` for ``e`` seconds lowers the goal's time
+to ``R = base[g] − e`` and raises every other by ``e`` (turn back through where it
+left, ``base`` being its row there); with ``entry_travel`` (``EE[n, m]``, s from
+``n``'s entry to ``m``'s) the row to ``m`` is also at most ``R + EE[g, m]`` (go on to
+``g``'s entry, then to ``m``). When it changes course the row at that moment is its
+new ``base``; the second bound keeps a robot that re-decides at every event (DPE)
+from piling up ``e`` at each change. Without ``entry_travel`` only the first bound.
+Perfect detection.
+
+**Obstacles unknown to the robots** (optional, a ``Terrain``): the robots decide on
+the ``TimeModel`` (the prior map), each robot's own travel rows come from its own
+map, and the terrain gives the true durations. Each robot stands at an ``Anchor``
+(a real place: its spawn, the end of its last coverage, where an obstacle stopped
+it) with the times from there on its own map; the triangle bound above is taken
+through that place, so a trip to ``m`` is ``travel[m] − anchor.row[m]`` seconds to
+get back onto the anchor's route (negative: already that far along it) and then the
+route itself, which the terrain walks: where the route first comes within the robot
+radius of an obstacle the robot does not know, it stops at the last clear route cell
+(a ``PATH_BLOCKED`` event at the time it gets there), adds that obstacle to its own
+map (the other robots learn nothing), and its next trip starts from there. Coverage
+takes the terrain's true durations. The bound through the goal's entry needs the
+terrain's optional ``entry`` (the anchor at an entry, times on the robot's own map):
+each row entry then remembers the anchor its path goes through (the place it left,
+or the entry of the goal it had when it changed course) and, where the way to that
+entry is the current trip, where that trip meets an unknown obstacle, so a trip
+follows the path its time was taken from. With a terrain that has no obstacles a run
+is the same, bit for bit, as without one.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -60,6 +87,7 @@ class TimeModel:
     inter: np.ndarray  # (J, J)
     cover: np.ndarray  # (J,)
     detection_samples: tuple[np.ndarray, ...] | None = None
+    entry_travel: np.ndarray | None = None  # (J, J), zero diagonal
 
     def __post_init__(self) -> None:
         cover = np.asarray(self.cover, dtype=float)
@@ -74,6 +102,11 @@ class TimeModel:
             self, "spawn_travel", _ro(st, "spawn_travel", (st.shape[0], j), allow_inf=True)
         )
         object.__setattr__(self, "inter", _ro(self.inter, "inter", (j, j), allow_inf=True))
+        if self.entry_travel is not None:
+            ee = _ro(self.entry_travel, "entry_travel", (j, j), allow_inf=True)
+            if np.diagonal(ee).any():
+                raise ValueError("entry_travel must have a zero diagonal")
+            object.__setattr__(self, "entry_travel", ee)
         if self.detection_samples is not None:
             if len(self.detection_samples) != j:
                 raise ValueError(
@@ -120,7 +153,8 @@ class TimeModel:
         metric: str = "euclidean",
         detection_samples: tuple[np.ndarray, ...] | None = None,
     ) -> TimeModel:
-        """Times = ``"euclidean"`` or ``"manhattan"`` distance (m) / ``speed`` (m/s)."""
+        """Times = ``"euclidean"`` or ``"manhattan"`` distance (m) / ``speed`` (m/s);
+        ``entry_travel`` between the entries."""
         s, a, b = (np.asarray(x, dtype=float).reshape(-1, 2) for x in (spawns, entries, exits))
         if metric not in ("euclidean", "manhattan"):
             raise ValueError(f"metric must be 'euclidean' or 'manhattan', got {metric!r}")
@@ -138,17 +172,81 @@ class TimeModel:
             inter=dist(b, a) / speed,
             cover=cover,
             detection_samples=detection_samples,
+            entry_travel=dist(a, a) / speed,
         )
+
+
+# ------------------------------------------------------------ the true world
+@dataclass(frozen=True, eq=False)
+class Anchor:
+    """A place a robot stands at and what its own map says from there.
+
+    ``row[n]`` is ``t_n`` (s) from here to region ``n``'s entry on the robot's map,
+    which holds the obstacles ``known`` (terrain indices); ``place`` is the
+    terrain's own handle of the spot.
+    """
+
+    row: np.ndarray
+    known: frozenset[int] = frozenset()
+    place: object = None
+
+
+@dataclass(frozen=True, eq=False)
+class Blocked:
+    """An obstacle stops a robot ``time`` s along its route from its anchor; it then
+    stands at ``anchor`` (on its map with ``learned`` added)."""
+
+    time: float
+    anchor: Anchor
+    learned: frozenset[int]
+
+
+class Terrain(Protocol):
+    """The true world behind a ``TimeModel``: obstacles the robots do not know.
+
+    ``cover`` (J,) true ``t_cn`` (s); ``obstacles`` the boxes ``(x, y, half_x,
+    half_y, yaw)`` (m, rad). ``spawn(robot)`` is the anchor at a spawn (its row the
+    model's ``spawn_travel`` row); ``exit(known, n)`` the anchor where the coverage
+    of ``n`` ends, on a map holding ``known`` (``row[n] = 0``, as ``inter``);
+    ``walk(anchor, n)`` the first unknown obstacle on the anchor's route to ``n``'s
+    entry, None when the route is clear. Optional: ``entry(known, n)``, the anchor
+    at ``n``'s entry point on a map holding ``known`` (``row[n] = 0``; with nothing
+    known, the model's ``entry_travel`` row); without it a travelling robot's row
+    is bounded through the place it left only.
+    """
+
+    cover: np.ndarray
+    obstacles: Sequence[tuple[float, float, float, float, float]]
+
+    def spawn(self, robot: int) -> Anchor: ...
+
+    def exit(self, known: frozenset[int], region: int) -> Anchor: ...
+
+    def walk(self, anchor: Anchor, region: int) -> Blocked | None: ...
+
+
+@dataclass(frozen=True, eq=False)
+class _Via:
+    """What a travel-row entry's path goes through: it gets onto ``anchor``'s route
+    (``row − anchor.row`` s from now; < 0: already along it), and when ``short`` is
+    set, the way there (the current trip) meets ``blocked``'s obstacle ``short`` s
+    before the anchor."""
+
+    anchor: Anchor
+    short: float | None = None
+    blocked: Blocked | None = None
 
 
 # ---------------------------------------------------------------- episodes
 _IDLE, _TRAVEL, _COVER, _FAILED = range(4)
-# Order of simultaneous events: finds, then coverage ends, arrivals, failures.
+# Order of simultaneous events: finds, then coverage ends, arrivals, blocked paths,
+# failures.
 _PRIORITY = {
     EventKind.TARGET_FOUND: 0,
     EventKind.COVERED: 1,
     EventKind.ENTERED: 2,
-    EventKind.ROBOT_FAILED: 3,
+    EventKind.PATH_BLOCKED: 3,
+    EventKind.ROBOT_FAILED: 4,
 }
 
 
@@ -161,6 +259,10 @@ class EpisodeResult:
     targets: tuple[Target, ...]
     detection_times: tuple[float, ...]  # s into the target region's coverage
     record: dict = field(repr=False)
+    obstacles: tuple[tuple[float, float, float, float, float], ...] = ()
+    """The terrain's boxes ``(x, y, half_x, half_y, yaw)`` (m, rad); () without one."""
+    learned: tuple[tuple[int, ...], ...] = ()
+    """Per robot, the obstacles (indices) on its own map at the end; () without a terrain."""
 
     @property
     def outcome(self) -> str:
@@ -172,11 +274,13 @@ class EpisodeResult:
         return self.record["search_time"]
 
     def to_dict(self) -> dict:
+        extra = {"obstacles": [list(o) for o in self.obstacles]} if self.obstacles else {}
         return {
             "simulator": "graph",
             "seed": self.seed,
             "targets": [t.to_dict() for t in self.targets],
             "detection_times": list(self.detection_times),
+            **extra,
             **self.record,
         }
 
@@ -195,13 +299,16 @@ def run_episode(
     failures: Mapping[int, float] | None = None,
     min_separation: float = TARGET_CLEARANCE_M,
     targets: Sequence[Target] | None = None,
+    terrain: Callable[[np.random.Generator, list[Target]], Terrain] | None = None,
 ) -> EpisodeResult:
     """Simulate one search on ``model`` with ``model.n_robots`` robots.
 
     ``floor_points`` are the per-region candidate target points (see
     ``sample_targets``); ``palette`` defaults to ``target0``, ``target1``, …;
     ``failures`` maps a robot to the time (s) it fails; ``targets`` (optional)
-    are the world's fixed targets, used instead of sampling.
+    are the world's fixed targets, used instead of sampling. ``terrain``
+    (optional) builds the true world from the run's generator and the targets,
+    right after the targets are drawn (as the full run places its obstacles).
     """
     p = validate_prior(prior, size=model.n_regions)
     rng = np.random.default_rng(seed)
@@ -219,14 +326,16 @@ def run_episode(
     else:  # placed by the world's author
         targets = list(targets)
         n_targets = len(targets)
+    world = terrain(rng, list(targets)) if terrain is not None else None
+    cover = model.cover if world is None else world.cover
     frac = rng.random(n_targets)
     det = tuple(
         model.detection_time(tg.region, tg.xy)
         if model.detection_samples is not None
-        else float(frac[tg.index] * model.cover[tg.region])
+        else float(frac[tg.index] * cover[tg.region])
         for tg in targets
     )
-    sim = _GraphSim(model, targets, det, failures or {})
+    sim = _GraphSim(model, targets, det, failures or {}, world)
     coord = Coordinator(
         strategy=make_strategy(strategy),
         prior=p,
@@ -238,7 +347,17 @@ def run_episode(
         time_limit=time_limit,
     )
     sim.run(coord)
-    return EpisodeResult(seed, strategy, tuple(targets), det, coord.result())
+    if world is None:
+        return EpisodeResult(seed, strategy, tuple(targets), det, coord.result())
+    return EpisodeResult(
+        seed,
+        strategy,
+        tuple(targets),
+        det,
+        coord.result(),
+        tuple(tuple(o) for o in world.obstacles),
+        tuple(tuple(sorted(a.known)) for a in sim.anchor),
+    )
 
 
 class _GraphSim:
@@ -250,9 +369,12 @@ class _GraphSim:
         targets: Sequence[Target],
         det: Sequence[float],
         failures: Mapping[int, float],
+        terrain: Terrain | None = None,
     ) -> None:
         n = model.n_robots
         self.m = model
+        self.terrain = terrain
+        self.cover = model.cover if terrain is None else terrain.cover  # true t_cn, s
         self.targets = targets
         self.det = det
         self.failures = {int(r): float(t) for r, t in failures.items()}
@@ -261,6 +383,16 @@ class _GraphSim:
                 raise ValueError(f"failures names robot {r}; there are {n} robots")
         self.mode = [_IDLE] * n
         self.base = np.array(model.spawn_travel, dtype=float)  # travel row at base_t
+        self.anchor: list[Anchor] = []
+        self.via: list[list[_Via]] = []  # per robot and region (with a terrain)
+        self._entries: dict[tuple[frozenset[int], int], Anchor] = {}
+        self._entry = None if model.entry_travel is None else getattr(terrain, "entry", None)
+        if terrain is not None:
+            self.anchor = [terrain.spawn(r) for r in range(n)]
+            self.base = np.array([a.row for a in self.anchor], dtype=float)
+            self.via = [[_Via(a)] * model.n_regions for a in self.anchor]
+        self.arrival = [EventKind.ENTERED] * n  # what ends the trip: ENTERED or PATH_BLOCKED
+        self.blocked: list[Blocked | None] = [None] * n
         self.base_t = np.zeros(n)
         self.goal = [-1] * n
         self.due = [math.inf] * n  # arrival or coverage end
@@ -281,15 +413,59 @@ class _GraphSim:
             if mode == _IDLE:
                 out[r] = self.base[r]
             elif mode == _TRAVEL:
-                e = t - self.base_t[r]
-                out[r] = self.base[r] + e
-                out[r, self.goal[r]] = max(self.base[r, self.goal[r]] - e, 0.0)
+                out[r] = self._moving(r, t)[0]
             elif mode == _COVER:
-                out[r] = self.m.inter[self.region[r]] + (self.due[r] - t)
+                out[r] = self._exit_row(r) + (self.due[r] - t)
             else:
                 out[r] = math.inf
         self._cache = (t, out)
         return out
+
+    def _entry_anchor(self, r: int, region: int) -> Anchor:
+        """The anchor at ``region``'s entry on robot ``r``'s map (terrain runs)."""
+        key = (self.anchor[r].known, region)
+        if key not in self._entries:
+            self._entries[key] = self._entry(*key)
+        return self._entries[key]
+
+    def _entry_row(self, r: int, region: int) -> np.ndarray | None:
+        """Robot ``r``'s times from ``region``'s entry (s); None: not used."""
+        if self.terrain is None:
+            return None if self.m.entry_travel is None else self.m.entry_travel[region]
+        return None if self._entry is None else self._entry_anchor(r, region).row
+
+    def _moving(self, r: int, t: float) -> tuple[np.ndarray, np.ndarray | None]:
+        """Travelling robot ``r``'s row at ``t`` (s) and where it goes through its
+        goal's entry (None: that bound is not used)."""
+        g, e = self.goal[r], t - self.base_t[r]
+        row = self.base[r] + e
+        row[g] = left = max(self.base[r, g] - e, 0.0)
+        ee = self._entry_row(r, g)
+        if ee is None:
+            return row, None
+        ahead = left + ee
+        onward = ahead < row
+        return np.where(onward, ahead, row), onward
+
+    def _rebase(self, r: int, t: float) -> None:
+        """Take robot ``r``'s row at ``t`` as its base: it changes course or stops."""
+        if self.mode[r] != _TRAVEL:
+            self.base_t[r] = t
+            return
+        row, onward = self._moving(r, t)
+        if self.terrain is not None and onward is not None and onward.any():
+            g = self.goal[r]
+            via = _Via(self._entry_anchor(r, g))
+            if self.arrival[r] is EventKind.PATH_BLOCKED:  # the trip to g is cut
+                via = _Via(via.anchor, max(row[g] - (self.due[r] - t), 0.0), self.blocked[r])
+            self.via[r] = [via if o else v for o, v in zip(onward, self.via[r], strict=True)]
+        self.base[r] = row
+        self.base_t[r] = t
+
+    def _place(self, r: int, anchor: Anchor) -> None:
+        """Robot ``r`` stands at ``anchor`` (terrain runs): every path starts there."""
+        self.anchor[r] = anchor
+        self.via[r] = [_Via(anchor)] * self.m.n_regions
 
     def _next(self) -> tuple[float, int, int, EventKind, int | None] | None:
         best = None
@@ -298,7 +474,7 @@ class _GraphSim:
                 continue
             cands = []
             if mode == _TRAVEL:
-                cands.append((self.due[r], EventKind.ENTERED, None))
+                cands.append((self.due[r], self.arrival[r], None))
             elif mode == _COVER:
                 if self.finds[r]:
                     tf, k = self.finds[r][0]
@@ -312,25 +488,39 @@ class _GraphSim:
                     best = key
         return best
 
-    def _settle(self, r: int, t: float) -> None:
-        """Stop robot ``r`` where it is at ``t`` (keeping its travel row)."""
-        self.base[r] = self.travel(t)[r]
-        self.base_t[r] = t
-        self.mode[r] = _IDLE
-        self.goal[r] = -1
-        self.due[r] = math.inf
+    def _exit_row(self, r: int) -> np.ndarray:
+        """Times from where robot ``r``'s coverage ends (it is covering), s."""
+        return self.m.inter[self.region[r]] if self.terrain is None else self.anchor[r].row
+
+    def _trip(self, r: int, region: int, time: float) -> tuple[float, EventKind]:
+        """When robot ``r``'s trip to ``region`` (``time`` s on its map) ends, and how."""
+        self.blocked[r] = None
+        if self.terrain is None or not math.isfinite(time):
+            return time, EventKind.ENTERED
+        via = self.via[r][region]
+        anchor = via.anchor
+        lead = time - anchor.row[region]  # s to get onto the anchor's route (< 0: along it)
+        if via.short is not None:  # the way to the anchor is cut
+            self.blocked[r] = via.blocked
+            return max(lead - via.short, 0.0), EventKind.PATH_BLOCKED
+        if not anchor.row[region] > 0:
+            return time, EventKind.ENTERED
+        blocked = self.terrain.walk(anchor, region)
+        if blocked is None:
+            return time, EventKind.ENTERED
+        self.blocked[r] = blocked
+        return max(lead + blocked.time, 0.0), EventKind.PATH_BLOCKED
 
     def _apply(self, coord: Coordinator, changed: Mapping[int, int | None], t: float) -> None:
-        rows = self.travel(t).copy()
         for r, region in changed.items():
             if coord.state(r) is not RobotState.FREE:
                 continue
-            self.base[r] = rows[r]
-            self.base_t[r] = t
+            self._rebase(r, t)
             if region is None:
                 self.mode[r], self.goal[r], self.due[r] = _IDLE, -1, math.inf
             else:
-                self.mode[r], self.goal[r], self.due[r] = _TRAVEL, region, t + rows[r, region]
+                trip, self.arrival[r] = self._trip(r, region, self.base[r, region])
+                self.mode[r], self.goal[r], self.due[r] = _TRAVEL, region, t + trip
         self._cache = None
 
     def run(self, coord: Coordinator) -> None:
@@ -349,12 +539,13 @@ class _GraphSim:
             self._cache = None
             if kind is EventKind.ENTERED:
                 n = self.goal[r]
-                self._settle(r, t)
+                self._rebase(r, t)
+                self.mode[r], self.goal[r], self.due[r] = _IDLE, -1, math.inf
                 ev = Event(kind=kind, time=t, robot=r, region=n)
             elif kind is EventKind.COVERED:
                 n = self.region[r]
+                self.base[r] = self._exit_row(r)
                 self.mode[r], self.due[r], self.region[r] = _IDLE, math.inf, -1
-                self.base[r] = self.m.inter[n]
                 self.base_t[r] = t
                 self.finds[r] = []
                 ev = Event(kind=kind, time=t, robot=r, region=n)
@@ -362,14 +553,26 @@ class _GraphSim:
                 self.finds[r].pop(0)
                 self.found[k] = True
                 ev = Event(kind=kind, time=t, robot=r, region=self.region[r], target=k)
+            elif kind is EventKind.PATH_BLOCKED:
+                n = self.goal[r]
+                self._place(r, self.blocked[r].anchor)
+                self.mode[r], self.goal[r], self.due[r] = _IDLE, -1, math.inf
+                self.base[r] = self.anchor[r].row
+                self.base_t[r] = t
+                self.arrival[r], self.blocked[r] = EventKind.ENTERED, None
+                ev = Event(kind=kind, time=t, robot=r, region=n)
             else:  # ROBOT_FAILED
                 del self.failures[r]
                 self.mode[r], self.due[r], self.finds[r] = _FAILED, math.inf, []
                 ev = Event(kind=kind, time=t, robot=r)
             self._cache = None
             changed = coord.handle(ev, lambda t=t: self.travel(t))
+            if kind is EventKind.PATH_BLOCKED and r not in changed:
+                changed = {**changed, r: coord.decision(r)}  # a kept decision: new route
             if kind is EventKind.ENTERED and coord.state(r) is RobotState.BUSY:
-                self.mode[r], self.region[r], self.due[r] = _COVER, n, t + self.m.cover[n]
+                self.mode[r], self.region[r], self.due[r] = _COVER, n, t + self.cover[n]
+                if self.terrain is not None:
+                    self._place(r, self.terrain.exit(self.anchor[r].known, n))
                 self.finds[r] = sorted(
                     (t + self.det[k2], k2) for k2 in self.by_region.get(n, []) if not self.found[k2]
                 )

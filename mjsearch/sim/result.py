@@ -24,6 +24,9 @@ Keys (times in seconds of sim time unless named ``wall_*``):
 - ``events``: the coordinator's log (``kind``, ``time``, and its fields).
 - ``map_resets``, ``final_map``; ``versions``; ``wall_time_s`` (the only
   field that differs between two runs of the same configuration).
+- A graph run with obstacles adds ``graph``: ``obstacles`` (``x``, ``y``,
+  ``half_x``, ``half_y``, ``yaw``; m, rad, the full run's boxes for the same
+  seed) and ``learned`` (per robot, the obstacles on its own map at the end).
 """
 
 from __future__ import annotations

@@ -5,8 +5,9 @@ from __future__ import annotations
 import time
 
 from mjsearch.robot.model import ROBOT_RADIUS_M
-from mjsearch.sim.config import ConfigError, RunConfig
+from mjsearch.sim.config import RunConfig
 from mjsearch.sim.graph import EpisodeResult, run_episode
+from mjsearch.sim.obstacles import obstacle_terrain, place_obstacles
 from mjsearch.sim.result import build_result
 from mjsearch.sim.search_world import (
     TARGET_SEPARATION_M,
@@ -19,8 +20,18 @@ from mjsearch.world.semantics import load_world
 
 
 def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult:
-    """One region-level episode of ``config`` on a prepared world."""
+    """One region-level episode of ``config`` on a prepared world.
+
+    With ``config.obstacles`` the boxes are drawn as the full run draws them (right
+    after the targets, ``place_obstacles``), so both runs of a configuration share
+    targets and obstacles; the robots do not know them (``ObstacleTerrain``).
+    """
     world = search_world.world
+
+    def terrain(rng, targets):
+        boxes = place_obstacles(search_world, config.obstacles, rng, targets, config.robots)
+        return obstacle_terrain(search_world, boxes, config.robots)
+
     return run_episode(
         search_world.time_model(config.robots),
         world.priors,
@@ -33,17 +44,13 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
         palette=palette_for(config.targets),
         min_separation=TARGET_SEPARATION_M,
         targets=fixed_targets(world),
+        terrain=terrain if config.obstacles else None,
     )
 
 
 def run_graph(config: RunConfig) -> dict:
     """One region-level episode (``--sim graph``); returns the result dict."""
     start = time.perf_counter()
-    if config.obstacles:
-        raise ConfigError(
-            "obstacles: the graph simulator has no obstacles unknown to the robots; "
-            "use --sim full, or --obstacles 0"
-        )
     world = load_world(config.world)
     world.validate(n_robots=config.robots, robot_radius=ROBOT_RADIUS_M)
     config.check_world(len(world.regions))
@@ -55,4 +62,19 @@ def run_graph(config: RunConfig) -> dict:
         targets=episode.targets,
         record=episode.record,
         wall_time_s=time.perf_counter() - start,
+        extra=_extra(episode) if config.obstacles else None,
     )
+
+
+def _extra(episode: EpisodeResult) -> dict:
+    """``result.json``'s ``graph`` key: the obstacles (as the full run records them) and,
+    per robot, the indices of those on its own map at the end."""
+    return {
+        "graph": {
+            "obstacles": [
+                {"x": x, "y": y, "half_x": hx, "half_y": hy, "yaw": yaw}
+                for x, y, hx, hy, yaw in episode.obstacles
+            ],
+            "learned": [list(k) for k in episode.learned],
+        }
+    }

@@ -47,12 +47,13 @@ class SearchWorld:
 
     def time_model(self, n_robots: int) -> TimeModel:
         """``TimeModel`` for the first ``n_robots`` spawns (the team ``prepare`` was
-        given, or a smaller one)."""
+        given, or a smaller one), with the entry-to-entry times (``entry_travel``)."""
         spawns = self.world.spawns[:n_robots]
         return TimeModel(
             spawn_travel=np.stack([self.tables.travel_from(s.x, s.y) for s in spawns]),
             inter=self.tables.inter,
             cover=self.tables.cover,
+            entry_travel=self.tables.entry_travel,
         )
 
 

@@ -1,0 +1,1 @@
+"""Experiments: grids of runs from TOML files, batch execution, the results table, reports."""

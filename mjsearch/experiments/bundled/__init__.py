@@ -1,0 +1,1 @@
+"""Bundled experiment files (TOML), read by ``mjsearch.experiments.spec``."""

@@ -23,7 +23,8 @@ V = 0.5  # m/s
 
 class Script:
     """A strategy that plays robot ``r``'s ``plan[r]``: its k-th decision is
-    ``plan[r][k]`` (the last one from then on); records each robot's travel row."""
+    ``plan[r][k]`` (the last one from then on; None when that region is no
+    candidate); records each robot's travel row."""
 
     config = StrategyConfig()
 
@@ -36,6 +37,8 @@ class Script:
         self.count[r] += 1
         self.rows.append((r, k, view.travel[r].copy()))
         region = self.plan[r][min(k, len(self.plan[r]) - 1)]
+        if region is not None and not view.candidates()[region]:
+            region = None
         return Decision(region, np.zeros(view.prob.shape[0]))
 
 

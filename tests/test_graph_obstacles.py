@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -144,8 +143,8 @@ def _run(search, config, model, terrain=None):
 def test_no_obstacles_changes_nothing(world):
     # obstacles = 0 draws nothing and runs without a terrain; a terrain with no
     # obstacles walks every route and gives the same run, bit for bit: with the
-    # terrain's entry anchors as with the model's entry_travel, and without them
-    # (ObstacleTerrain as it is) as without entry_travel.
+    # terrain's entry anchors (a test terrain, and the runner's ObstacleTerrain) as
+    # with the model's entry_travel.
     search = prepare(load_world(world), n_robots=2)
     for name in ("RS", "PB", "DPE"):
         for seed in (0, 1):
@@ -156,9 +155,8 @@ def test_no_obstacles_changes_nothing(world):
             assert empty.to_dict() == plain.to_dict()
             assert "graph" not in _graph(config)
             assert plain.obstacles == () and empty.learned == ((), ())
-            through_spawn = dataclasses.replace(search.time_model(2), entry_travel=None)
-            old = _run(search, config, search.time_model(2), ObstacleTerrain)
-            assert old.to_dict() == _run(search, config, through_spawn).to_dict()
+            real = _run(search, config, search.time_model(2), ObstacleTerrain)
+            assert real.to_dict() == plain.to_dict()  # the runner's terrain has entry anchors
 
 
 def test_a_cut_route_is_blocked_where_it_meets_the_obstacle(ring):
@@ -246,7 +244,8 @@ def test_same_config_same_result():
 
 
 class _Script:
-    """Robot ``r``'s k-th decision is ``plan[r][k]`` (the last one from then on)."""
+    """Robot ``r``'s k-th decision is ``plan[r][k]`` (the last one from then on), None
+    when that region is no candidate."""
 
     config = PB
 
@@ -257,6 +256,8 @@ class _Script:
         k = self.count[view.robot]
         self.count[view.robot] += 1
         region = self.plan[view.robot][min(k, len(self.plan[view.robot]) - 1)]
+        if region is not None and not view.candidates()[region]:
+            region = None
         return Decision(region, np.zeros(view.prob.shape[0]))
 
 
@@ -278,6 +279,7 @@ def _scripted(search, boxes, plan, monkeypatch):
         seed=0,
         targets=[Target(0, world.region_ids.index("se"), (11.5, 0.8), "red")],
         terrain=lambda rng, targets: EntryTerrain(search, boxes, 2),
+        time_limit=300.0,
     )
 
 
@@ -302,9 +304,9 @@ def test_on_through_the_goals_entry_meets_the_same_obstacle(ring2, monkeypatch):
         ev = r.record["events"]
         return [(e["time"], e["region"]) for e in ev if e["kind"] == "path_blocked"], r
 
-    (straight, _), _ = blocks({0: [ne], 1: [west]})
-    (turned, region), r = blocks(turn)
-    assert turned == straight and region == se
+    straight, _ = blocks({0: [ne], 1: [west]})
+    turned, r = blocks(turn)
+    assert len(straight) == 1 and turned == [(straight[0][0], se)]
     assert r.learned == ((0,), ()) and r.outcome == "found_all"
     # Then the way round by the south lane, on its own map with the box.
     assert any(e["kind"] == "entered" and e["region"] == se for e in r.record["events"])

@@ -240,10 +240,12 @@ def _mean_search_times(o, coordination: str) -> dict[str, float]:
 
 def test_literal_reading_lets_two_pb_robots_chase_one_region():
     # 25 regions, 2 robots, 3 targets. Under "none" (RS and PB choose from E), both
-    # PB robots head for the same region, which costs PB more than RS loses by
-    # ignoring the prior.
-    means = _mean_search_times(synthetic_office(25), "none")
-    assert means["DPE"] < means["RS"] < means["PB"]
+    # PB robots head for the same region and the one that loses it turns on the way,
+    # which costs PB against choosing from E_i. (Through the spawn only, without
+    # entry_travel, that turn cost so much that PB fell behind RS: 1012 s against 722.)
+    office = synthetic_office(25)
+    none, paper = _mean_search_times(office, "none"), _mean_search_times(office, "paper")
+    assert none["DPE"] < none["PB"] and paper["PB"] < none["PB"]
 
 
 @pytest.mark.parametrize("coordination", ["paper", "exclusive"])

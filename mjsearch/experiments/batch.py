@@ -69,21 +69,15 @@ class BatchSummary:
 def project_commit() -> str:
     """The checkout's short commit, ``+dirty`` if it has changes; ``unknown`` outside git."""
     root = Path(__file__).resolve().parents[2]
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", "-C", str(root), *args], capture_output=True, text=True, check=True, timeout=10
+        ).stdout.strip()
+
     try:
-        commit = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=10,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=10,
-        ).stdout.strip()
+        commit = git("rev-parse", "--short=12", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError):
         import mjsearch
 
@@ -194,23 +188,34 @@ def _machine(cores: int) -> str:
 
 
 class _Stop(Exception):
-    """SIGTERM reached the batch."""
+    """SIGTERM or SIGINT reached the batch."""
 
 
-@contextlib.contextmanager
-def _sigterm_stops() -> Iterator[None]:
-    def handle(signum, frame):
-        raise _Stop
+class _StopSignals:
+    """While installed, SIGTERM and SIGINT only set ``requested``; :meth:`check`
+    raises ``_Stop`` at the points where stopping loses nothing (between runs, and
+    while waiting for one), never in the middle of writing a row."""
 
-    try:
-        old = signal.signal(signal.SIGTERM, handle)
-    except ValueError:  # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
+    def __init__(self) -> None:
+        self.requested = False
+        self._old: dict = {}
+
+    def __enter__(self) -> _StopSignals:
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            with contextlib.suppress(ValueError):  # not the main thread
+                self._old[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum, frame) -> None:
+        self.requested = True
+
+    def check(self) -> None:
+        if self.requested:
+            raise _Stop
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self._old.items():
+            signal.signal(sig, handler)
 
 
 class _Progress:
@@ -334,11 +339,18 @@ def run_batch(
     start = time.monotonic()
     last_save = start
     rows_before = len(table.rows)
-    runs = _executor(executor)(pending, out, jobs, ray_address, bar.tick)
+    signals = _StopSignals()
+
+    def tick() -> None:
+        bar.tick()
+        signals.check()
+
+    runs = _executor(executor)(pending, out, jobs, ray_address, tick)
     try:
-        with _sigterm_stops(), contextlib.closing(runs):
+        with signals, contextlib.closing(runs):
             for planned_run, outcome in runs:
                 if outcome["interrupted"]:
+                    signals.check()
                     continue  # stopped by a signal: not finished, run again next time
                 _record(table, out, planned_run, outcome, experiment.name, commit)
                 error = outcome["result"] is None
@@ -353,6 +365,7 @@ def run_batch(
                 if now - last_save >= 5.0:
                     record.save()
                     last_save = now
+                signals.check()
     except (KeyboardInterrupt, _Stop):
         summary.interrupted = True
     finally:

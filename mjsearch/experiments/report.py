@@ -48,18 +48,15 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from mjsearch.experiments import stats
-from mjsearch.experiments.table import CONFIG_COLUMNS, STRATEGY_COLUMNS, read_rows
+from mjsearch.experiments.table import (
+    CONFIG_COLUMNS,
+    FULL_RUN_COLUMNS,
+    STRATEGY_COLUMNS,
+    read_rows,
+)
 
 SCHEMA = "mjsearch.report/1"
-FULL_ONLY = (
-    "camera_hz",
-    "camera_width",
-    "camera_height",
-    "sidecar",
-    "record",
-    "video",
-    "video_speed",
-)
+FULL_ONLY = FULL_RUN_COLUMNS
 CELL_COLUMNS = tuple(c for c in CONFIG_COLUMNS if c not in ("seed", *STRATEGY_COLUMNS))
 CENSORED = ("timed_out", "stalled", "all_failed")
 EXCLUDED = ("error", "interrupted")

@@ -39,6 +39,16 @@ from pathlib import Path
 from mjsearch.sim.config import RunConfig
 
 STRATEGY_COLUMNS = ("strategy", "k1", "k2", "k3", "coordination", "horizon")
+FULL_RUN_COLUMNS = (
+    "camera_hz",
+    "camera_width",
+    "camera_height",
+    "sidecar",
+    "record",
+    "video",
+    "video_speed",
+)
+"""Configuration fields that only a full run reads."""
 CONFIG_COLUMNS = (
     "world",
     "sim",
@@ -49,13 +59,7 @@ CONFIG_COLUMNS = (
     *STRATEGY_COLUMNS,
     "max_time_s",
     "obstacles",
-    "camera_hz",
-    "camera_width",
-    "camera_height",
-    "sidecar",
-    "record",
-    "video",
-    "video_speed",
+    *FULL_RUN_COLUMNS,
 )
 OUTCOME_COLUMNS = (
     "outcome",

@@ -42,13 +42,15 @@ route itself, which the terrain walks: where the route first comes within the ro
 radius of an obstacle the robot does not know, it stops at the last clear route cell
 (a ``PATH_BLOCKED`` event at the time it gets there), adds that obstacle to its own
 map (the other robots learn nothing), and its next trip starts from there. Coverage
-takes the terrain's true durations. The bound through the goal's entry needs the
-terrain's optional ``entry`` (the anchor at an entry, times on the robot's own map):
-each row entry then remembers the anchor its path goes through (the place it left,
-or the entry of the goal it had when it changed course) and, where the way to that
-entry is the current trip, where that trip meets an unknown obstacle, so a trip
-follows the path its time was taken from. With a terrain that has no obstacles a run
-is the same, bit for bit, as without one.
+takes the terrain's true durations. The bound through the goal's entry takes the
+terrain's optional ``entry`` (the anchor at an entry, times on the robot's own map;
+a terrain without it keeps the first bound alone): each row entry then remembers
+the anchor its path goes through (the place it left, or the entry of the goal it
+had when it changed course) and, when the way to that entry is the current trip and
+that trip meets an unknown obstacle, how far before the entry, so that a trip
+follows the path its time was taken from and is stopped where that path is. With a
+terrain that has no obstacles (and ``entry`` where the model has ``entry_travel``) a
+run is the same, bit for bit, as without one.
 """
 
 from __future__ import annotations

@@ -229,6 +229,14 @@ class ObstacleTerrain:
         row[region] = 0.0
         return Anchor(row, known, anchor.place)
 
+    def entry(self, known: frozenset[int], region: int) -> Anchor:
+        """The anchor at ``region``'s entry, on the map with ``known`` (for the bound
+        of a travelling robot that goes on through its goal's entry)."""
+        anchor = self._anchor(known, *self.tables.plans[region].entry)
+        row = anchor.row.copy()
+        row[region] = 0.0
+        return Anchor(row, known, anchor.place)
+
     # -- routes ----------------------------------------------------------------
     def route(self, anchor: Anchor, region: int) -> tuple[np.ndarray, np.ndarray]:
         """Cells ``(K, 2)`` of the anchor's route to ``region``'s entry on its map, from

@@ -300,3 +300,35 @@ def test_the_ray_executor_gives_the_local_executors_rows(tmp_path):
     row = next(r for r in rows if r["world"] == str(hand))
     result = json.loads((tmp_path / "ray" / "runs" / row["key"] / "result.json").read_text())
     assert result["config"]["world"] == str(hand) and result["world"]["path"] == str(hand)
+
+
+def test_a_stopped_batch_leaves_no_worker_behind(tmp_path):
+    # SIGTERM while runs are queued on the workers: the batch exits, and so does
+    # every worker (a worker that takes the next queued run is killed after a grace).
+    path = _write(tmp_path, SLOW)
+    out = tmp_path / "out"
+    proc = _batch(path, out)
+    csv = out / "runs.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (csv.exists() and csv.read_text().count("\n") > 3):
+        time.sleep(0.01)
+    pids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True)
+    workers = [  # the pool's workers (not multiprocessing's resource tracker)
+        pid
+        for pid in pids.stdout.split()
+        if b"spawn_main" in Path(f"/proc/{pid}/cmdline").read_bytes()
+    ]
+    assert len(workers) == 2
+    proc.send_signal(signal.SIGTERM)
+    proc.communicate(timeout=60)
+
+    def running(pid: str) -> bool:
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+        except FileNotFoundError:
+            return False
+
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and any(running(p) for p in workers):
+        time.sleep(0.1)
+    assert not [p for p in workers if running(p)]

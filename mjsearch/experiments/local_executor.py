@@ -110,9 +110,14 @@ def _died() -> dict:
     }
 
 
+STOP_GRACE_S = 10.0
+"""How long a stopped worker may take to end its run before it is killed, s."""
+
+
 def _stop(pool: ProcessPoolExecutor) -> None:
-    """Cancel what is queued and stop the workers (SIGTERM: a full run ends as
-    interrupted and closes its files)."""
+    """Cancel what is queued and stop the workers: SIGTERM first (a full run ends
+    as interrupted and closes its files), SIGKILL for a worker still alive after
+    ``STOP_GRACE_S`` (it may have taken the next queued run)."""
     processes = list(getattr(pool, "_processes", {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
@@ -120,4 +125,7 @@ def _stop(pool: ProcessPoolExecutor) -> None:
             process.terminate()
     for process in processes:
         with contextlib.suppress(OSError, ValueError):
-            process.join(timeout=30)
+            process.join(timeout=STOP_GRACE_S)
+            if process.is_alive():
+                process.kill()
+                process.join(timeout=STOP_GRACE_S)

@@ -210,6 +210,7 @@ _RUN_FIELDS = {
     "video_speed": "video_speed",
     "record": "record",
     "sidecar": "sidecar",
+    "skip_blind_frames": "skip_blind_frames",
 }
 
 
@@ -498,6 +499,12 @@ def build_parser() -> argparse.ArgumentParser:
         action=argparse.BooleanOptionalAction,
         help="render, detect and record in a second process beside the physics "
         "(default on; --no-sidecar: all in one process, same result)",
+    )
+    full.add_argument(
+        "--skip-blind-frames",
+        action=argparse.BooleanOptionalAction,
+        help="draw no camera frame whose view meets no target-like surface, while "
+        "nothing records frames (default on; same result either way)",
     )
     run.set_defaults(func=_run)
 

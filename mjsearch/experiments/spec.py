@@ -30,6 +30,7 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
     video = false                         # video.mp4 per run
     video_speed = 10.0
     sidecar = false                       # see README "Experiments"
+    skip_blind_frames = true              # no frame drawn that could detect nothing
 
 The grid is worlds × strategies × robots × targets × prior variations ×
 obstacles × seeds. Defaults are ``RunConfig``'s, except that a batch records no
@@ -70,7 +71,7 @@ _TOP_KEYS = {
     "outputs",
 }
 _CAMERA_KEYS = {"hz": "camera_hz", "width": "camera_width", "height": "camera_height"}
-_OUTPUT_KEYS = {"record", "video", "video_speed", "sidecar"}
+_OUTPUT_KEYS = {"record", "video", "video_speed", "sidecar", "skip_blind_frames"}
 BATCH_DEFAULTS = {"record": False, "video": False, "sidecar": False}
 """What a batch run differs in from ``RunConfig``'s defaults."""
 

@@ -2,14 +2,16 @@
 
 Columns, in order (``COLUMNS``):
 
-- ``key``: the run's key, a stable hash of its complete configuration (``run_key``).
+- ``key``: the run's key, a stable hash of its configuration without the options
+  that cannot change a result (``run_key``).
 - ``label``: the strategy's label in the experiment file (``"DPE exclusive"``).
 - ``experiment``: the experiment's name.
 - every ``RunConfig`` field in its own column (``CONFIG_COLUMNS``): ``world``,
   ``sim``, ``robots``, ``targets``, ``seed``, ``prior_variation``, the strategy's
   ``strategy`` (its name), ``k1``, ``k2``, ``k3``, ``coordination``, ``horizon``,
   then ``max_time_s``, ``obstacles``, ``camera_hz``, ``camera_width``,
-  ``camera_height``, ``sidecar``, ``record``, ``video``, ``video_speed``.
+  ``camera_height``, ``sidecar``, ``skip_blind_frames``, ``record``, ``video``,
+  ``video_speed``.
 - ``regions``: J, the world's number of regions.
 - outcome: ``outcome`` (``found_all``, ``timed_out``, ``stalled``,
   ``all_failed``, ``interrupted`` or ``error``), ``search_time_s`` (empty unless
@@ -36,7 +38,7 @@ import json
 from collections.abc import Iterable
 from pathlib import Path
 
-from mjsearch.sim.config import RunConfig
+from mjsearch.sim.config import RESULT_NEUTRAL, RunConfig
 
 STRATEGY_COLUMNS = ("strategy", "k1", "k2", "k3", "coordination", "horizon")
 FULL_RUN_COLUMNS = (
@@ -44,6 +46,7 @@ FULL_RUN_COLUMNS = (
     "camera_width",
     "camera_height",
     "sidecar",
+    "skip_blind_frames",
     "record",
     "video",
     "video_speed",
@@ -82,12 +85,14 @@ _INT = {"robots", "targets", "seed", "horizon", "obstacles", "camera_width", "ca
 _INT |= {"regions", "targets_found", "regions_covered", "collisions", "false_finds"}
 _FLOAT = {"prior_variation", "k1", "k2", "k3", "max_time_s", "camera_hz", "video_speed"}
 _FLOAT |= {"search_time_s", "end_time_s", "distance_m", "wall_time_s"}
-_BOOL = {"sidecar", "record", "video", "all_found", "timed_out"}
+_BOOL = {"sidecar", "skip_blind_frames", "record", "video", "all_found", "timed_out"}
 
 
 def run_key(config: RunConfig) -> str:
-    """A stable 16-hex-digit hash of the complete configuration."""
-    text = json.dumps(config.to_dict(), sort_keys=True, separators=(",", ":"))
+    """A stable 16-hex-digit hash of the configuration without its result-neutral
+    options (``RESULT_NEUTRAL``: a run with or without the sidecar is the same run)."""
+    data = {k: v for k, v in config.to_dict().items() if k not in RESULT_NEUTRAL}
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

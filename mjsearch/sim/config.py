@@ -22,6 +22,10 @@ if TYPE_CHECKING:
 
 SIMULATORS = ("graph", "full")
 
+RESULT_NEUTRAL = ("sidecar", "skip_blind_frames")
+"""Options that change how fast a run goes, never its result (tests hold them to it):
+a batch's run key leaves them out."""
+
 
 class ConfigError(ValueError):
     """A run configuration that is invalid, or that its world cannot hold (too many
@@ -47,6 +51,10 @@ class RunConfig:
         camera_width, camera_height: camera image size, pixels (full run).
         sidecar: cameras, detection and recorder in a second process (full run;
             the same result either way).
+        skip_blind_frames: do not draw a camera frame whose view frustum meets no
+            target-like surface (it could detect nothing; ``perception/view_gate.py``);
+            applies only while nothing records frames (``record`` and ``video``
+            off). The same result either way (full run).
         record: write ``run.mcap`` (full run).
         video: write ``video.mp4`` (full run).
         video_speed: video speed-up over sim time (full run).
@@ -65,6 +73,7 @@ class RunConfig:
     camera_width: int = 320
     camera_height: int = 240
     sidecar: bool = True
+    skip_blind_frames: bool = True
     record: bool = True
     video: bool = True
     video_speed: float = 10.0
@@ -84,7 +93,7 @@ class RunConfig:
         _integer(self, "obstacles", 0)
         _integer(self, "camera_width", 16, 4096)
         _integer(self, "camera_height", 16, 4096)
-        for name in ("sidecar", "record", "video"):
+        for name in ("sidecar", "skip_blind_frames", "record", "video"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name} must be true or false, got {getattr(self, name)!r}")
         v = _number(self, "prior_variation")

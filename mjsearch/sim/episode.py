@@ -37,6 +37,7 @@ import mujoco
 import numpy as np
 
 from mjsearch.perception.confirm import Confirmer
+from mjsearch.perception.view_gate import ViewGate
 from mjsearch.planning.regions import SNAP_RADIUS_M
 from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import distance_field
@@ -151,6 +152,9 @@ class Episode:
         sensing = SidecarSensing if config.sidecar else InlineSensing
         self.sensing = sensing(self.model, self.camera, slots=config.robots)
         self.camera_names = [robot_prefix(k) + CAMERA for k in range(config.robots)]
+        self._camera_ids = [self.model.camera(name).id for name in self.camera_names]
+        self.gate = self._view_gate()
+        self._shot: list[int] = []  # robots whose frames the last camera tick took
         self.confirmers = [Confirmer() for _ in range(config.robots)]
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
         self.false_finds: list[dict] = []
@@ -186,8 +190,22 @@ class Episode:
         self.interrupted = False
         self.wall_time_s = 0.0
         self.frames_rendered = 0
+        self.frames_drawn = 0
 
     # ------------------------------------------------------------------ helpers
+    def _view_gate(self) -> ViewGate | None:
+        """The gate that skips frames blind to every target-like surface: only when the
+        config asks for it and nothing records frames (``RunConfig.skip_blind_frames``)."""
+        config = self.config
+        if not config.skip_blind_frames or config.record or config.video:
+            return None
+        flags = np.array(mujoco.MjvScene(self.model, maxgeom=0).flags)
+        self.camera.apply_flags(flags)
+        gate = ViewGate(
+            self.model, self.camera.width, self.camera.height, self.camera.geom_groups, flags
+        )
+        return None if gate.off_reason is not None else gate
+
     def _geoms_of_robots(self) -> dict[int, int]:
         out = {}
         for g in range(self.model.ngeom):
@@ -301,8 +319,12 @@ class Episode:
             for k, name in enumerate(self.camera_names)
             if self.coordinator.state(k) is not RobotState.FAILED
         ]
+        self._shot = [k for k, _ in views]
+        if self.gate is not None:  # a blind frame would detect nothing: not drawn
+            views = [v for v in views if self.gate.may_see(self.data, self._camera_ids[v[0]])]
         self.sensing.shoot(self.data, views)
-        self.frames_rendered += len(views)
+        self.frames_rendered += len(self._shot)
+        self.frames_drawn += len(views)
 
     def _look(self) -> None:
         """The detections of the frames :meth:`_shoot` took, one camera period ago, into
@@ -311,7 +333,9 @@ class Episode:
         if taken is None:
             return
         t, seen = taken
-        for k, detections in seen:
+        drawn = dict(seen)
+        for k in self._shot:
+            detections = drawn.get(k, [])  # a frame not drawn was blind: nothing in it
             if self.coordinator.state(k) is RobotState.FAILED:
                 continue
             fresh = [d for d in detections if d.target not in self.found_colors]

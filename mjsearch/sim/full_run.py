@@ -94,6 +94,7 @@ def _extra(episode: Episode) -> dict:
             "sim_time_s": sim_time,
             "physics_steps": round(sim_time / episode.model.opt.timestep),
             "camera_frames": episode.frames_rendered,
+            "frames_drawn": episode.frames_drawn,
         },
         "distance_m": [float(d) for d in episode.distance_m],
         "collisions": episode.collisions,

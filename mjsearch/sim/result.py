@@ -22,8 +22,9 @@ Keys (times in seconds of sim time unless named ``wall_*``):
   ``fallback`` (RS/PB chose from ``E`` because ``E_i`` was empty, or DPE used
   ``h = 1`` because the coordination factor zeroed every region).
 - ``events``: the coordinator's log (``kind``, ``time``, and its fields).
-- ``map_resets``, ``final_map``; ``versions``; ``wall_time_s`` (the only
-  field that differs between two runs of the same configuration).
+- ``map_resets``, ``final_map``; ``versions``; ``wall_time_s`` (with
+  ``real_time_factor`` and ``full.frames_drawn``, what may differ between two runs
+  of the same configuration: :func:`comparable`).
 - A graph run with obstacles adds ``graph``: ``obstacles`` (``x``, ``y``,
   ``half_x``, ``half_y``, ``yaw``; m, rad, the full run's boxes for the same
   seed) and ``learned`` (per robot, the obstacles on its own map at the end).
@@ -40,12 +41,26 @@ import mujoco
 import numpy as np
 
 import mjsearch
-from mjsearch.sim.config import RunConfig
+from mjsearch.sim.config import RESULT_NEUTRAL, RunConfig
 from mjsearch.sim.targets import Target
 from mjsearch.world.semantics import World
 
 SCHEMA = "mjsearch.result/1"
 WALL_CLOCK_FIELDS = ("wall_time_s", "real_time_factor")
+"""Top-level fields that measure the machine, not the run."""
+COST_FIELDS = ("frames_drawn",)
+"""Fields of ``full`` that count work a result-neutral option saves (frames not drawn)."""
+
+
+def comparable(result: dict) -> dict:
+    """``result`` without what may differ between two runs of one configuration: the
+    wall-clock fields, the work counts of ``COST_FIELDS`` and the result-neutral options
+    (``RESULT_NEUTRAL``) in ``config``. Equal for equal runs."""
+    out = {k: v for k, v in result.items() if k not in WALL_CLOCK_FIELDS}
+    out["config"] = {k: v for k, v in out["config"].items() if k not in RESULT_NEUTRAL}
+    if "full" in out:
+        out["full"] = {k: v for k, v in out["full"].items() if k not in COST_FIELDS}
+    return out
 
 
 def versions() -> dict:

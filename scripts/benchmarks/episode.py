@@ -28,32 +28,43 @@ from mjsearch.sim.full_run import run_full
 CONFIG = RunConfig(world="office_25", sim="full", seed=0, video=False)
 
 
+def raw_unit_costs(config: RunConfig, n_steps: int = 20000, n_frames: int = 600):
+    """Seconds of one bare ``mj_step`` and of one bare render (our render settings,
+    RGB, the robots' cameras in turn) on the model of ``config``'s run."""
+    return _unit_costs(config, n_steps, n_frames)[:2]
+
+
+def _unit_costs(config: RunConfig, n_steps: int, n_frames: int) -> tuple[float, float, float]:
+    """:func:`raw_unit_costs` and the episode's stepping per step (one ``mj_step`` at a
+    time, touches counted after each)."""
+    with Episode(dataclasses.replace(config, sidecar=False)) as episode:
+        model, data = episode.model, episode.data
+        start = time.perf_counter()
+        mujoco.mj_step(model, data, nstep=n_steps)
+        step_s = (time.perf_counter() - start) / n_steps
+        periods = n_steps // episode.substeps
+        start = time.perf_counter()
+        for _ in range(periods):
+            episode._step()
+        counted_s = (time.perf_counter() - start) / (periods * episode.substeps)
+        camera = CameraConfig()
+        with camera.context_quality(model):
+            renderer = mujoco.Renderer(model, camera.height, camera.width)
+        with renderer:
+            camera.apply_flags(renderer.scene.flags)
+            option = camera.option()
+            start = time.perf_counter()
+            for i in range(n_frames):
+                renderer.update_scene(data, f"robot_{i % config.robots}/{CAMERA}", option)
+                renderer.render()
+            frame_s = (time.perf_counter() - start) / n_frames
+    return step_s, frame_s, counted_s
+
+
 def _raw_costs(steps: int, frames: int) -> tuple[float, float, float]:
     """Seconds of bare ``mj_step`` × ``steps``, bare renders × ``frames``, and the
-    episode's stepping (one ``mj_step`` at a time, touches counted after each) ×
-    ``steps``."""
-    with Episode(dataclasses.replace(CONFIG, sidecar=False)) as episode:
-        model, data = episode.model, episode.data
-        n = min(steps, 20000)
-        start = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=n)
-        step_s = (time.perf_counter() - start) / n
-        start = time.perf_counter()
-        for _ in range(n // episode.substeps):
-            episode._step()
-        counted_s = (time.perf_counter() - start) / (n // episode.substeps * episode.substeps)
-        config = CameraConfig()
-        with config.context_quality(model):
-            renderer = mujoco.Renderer(model, config.height, config.width)
-        with renderer:
-            config.apply_flags(renderer.scene.flags)
-            option = config.option()
-            m = min(frames, 600)
-            start = time.perf_counter()
-            for i in range(m):
-                renderer.update_scene(data, f"robot_{i % 2}/{CAMERA}", option)
-                renderer.render()
-            frame_s = (time.perf_counter() - start) / m
+    episode's stepping × ``steps``."""
+    step_s, frame_s, counted_s = _unit_costs(CONFIG, min(steps, 20000), min(frames, 600))
     return step_s * steps, frame_s * frames, counted_s * steps
 
 

@@ -13,7 +13,9 @@ cannot give a detection, so it need not be rendered: the detections, and so the
 run, are the same.
 
 Occlusion (plan view, exact for upright boxes): an *occluder* is an opaque,
-rendered, upright box fixed in the world body (walls, cabinets, desks). It hides
+rendered, upright box fixed in the world body (walls, cabinets, desks). The
+gate tests the first few boxes that a ray from the camera to the geom's centre
+meets (a cheap way to pick candidates; any choice keeps the test exact). A box hides
 a watched sphere from a camera when, for one pair of its faces, the camera is on
 one side of the box's slab and the whole sphere beyond the other, the sphere's
 angular interval seen from the camera lies inside that of the box's near face,
@@ -50,6 +52,10 @@ MARGIN_M = 0.05
 """Added to every watched geom's bounding radius, m."""
 ANGLE_MARGIN = 1.05
 """Factor on the tangents of the frustum's half-angles."""
+MAX_CANDIDATES = 3
+"""Occluders tested per watched geom: the first boxes a ray to its centre meets."""
+RAY_STEP_M = 0.02
+"""How far past a box the next candidate's ray starts, m."""
 HEIGHT_TOLERANCE_M = 1e-6
 """How far (m) a geom's bottom may lie below an occluder's (both on the floor: rounding)."""
 ANGLE_MARGIN_RAD = 0.01
@@ -90,10 +96,9 @@ def watched_geoms(model: mujoco.MjModel, geom_groups) -> list[int]:
     return out
 
 
-def occluder_boxes(model: mujoco.MjModel, geom_groups, watched) -> np.ndarray:
-    """Rows ``(cx, cy, ux, uy, hx, hy, zlo, zhi)`` (m; ``(ux, uy)`` the box's x axis
-    in the plane) of the opaque, rendered, upright boxes of the world body."""
-    rows = []
+def occluder_geoms(model: mujoco.MjModel, geom_groups, watched) -> list[int]:
+    """The opaque, rendered, upright boxes of the world body, not watched."""
+    out = []
     for g in range(model.ngeom):
         if (
             g in watched
@@ -106,10 +111,20 @@ def occluder_boxes(model: mujoco.MjModel, geom_groups, watched) -> np.ndarray:
         rot = np.zeros(9)
         mujoco.mju_quat2Mat(rot, model.geom_quat[g])
         rot = rot.reshape(3, 3)
-        if abs(rot[2, 2]) < 1.0 - 1e-9:  # tilted: not an upright box
-            continue
+        if abs(rot[2, 2]) >= 1.0 - 1e-9:  # upright (a tilted box is left out)
+            out.append(g)
+    return out
+
+
+def occluder_boxes(model: mujoco.MjModel, geoms) -> np.ndarray:
+    """Rows ``(cx, cy, ux, uy, hx, hy, zlo, zhi)`` (m; ``(ux, uy)`` the box's x axis
+    in the plane) of the world-body boxes ``geoms``."""
+    rows = []
+    for g in geoms:
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.geom_quat[g])
         (cx, cy, cz), (hx, hy, hz) = model.geom_pos[g], model.geom_size[g]
-        rows.append((cx, cy, rot[0, 0], rot[1, 0], hx, hy, cz - hz, cz + hz))
+        rows.append((cx, cy, rot[0], rot[3], hx, hy, cz - hz, cz + hz))
     return np.array(rows, float).reshape(-1, 8)
 
 
@@ -155,13 +170,23 @@ class ViewGate:
         extent = model.stat.extent
         self.near = float(model.vis.map.znear * extent)
         self.far = float(model.vis.map.zfar * extent)
-        self.occluders = occluder_boxes(model, tuple(geom_groups), set(self.geoms.tolist()))
-        self._normals: dict[int, np.ndarray | None] = {}
+        boxes = occluder_geoms(model, tuple(geom_groups), set(self.geoms.tolist()))
+        self.occluders = occluder_boxes(model, boxes)
+        self._occluder_of = {g: k for k, g in enumerate(boxes)}
+        self._ray_groups = np.array([g == 0 for g in range(mujoco.mjNGROUP)], np.uint8)
+        self._ray_geom = np.zeros(1, np.int32)
+        self._boxes = [tuple(row) for row in self.occluders.tolist()]
+        self._radii = self.radius.tolist()
+        body = model.geom_bodyid[self.geoms]
+        # Welded to the world and not moved by mocap: the place is kept.
+        self._fixed = ((model.body_weldid[body] == 0) & (model.body_mocapid[body] < 0)).tolist()
+        self._fixed_places: dict[int, tuple] = {}
+        self._normals: dict[int, tuple | None] = {}
         self._near_reach: dict[int, float] = {}
 
-    def _side_normals(self, cid: int) -> np.ndarray | None:
-        """Outward unit normals (camera frame) of the frustum's four side planes, or
-        None for a camera the gate cannot reason about (always in view)."""
+    def _side_normals(self, cid: int) -> tuple | None:
+        """Outward unit normals (camera frame, 3-tuples) of the frustum's four side
+        planes, or None for a camera the gate cannot reason about (always in view)."""
         if cid not in self._normals:
             m = self.model
             perspective = int(m.cam_projection[cid]) == int(mujoco.mjtProjection.mjPROJ_PERSPECTIVE)
@@ -172,102 +197,123 @@ class ViewGate:
                 tx = ty * self.aspect
                 # A camera-frame point q is outside the right side where q_x + tx q_z > 0.
                 n = np.array([[1, 0, tx], [-1, 0, tx], [0, 1, ty], [0, -1, ty]], float)
-                self._normals[cid] = n / np.linalg.norm(n, axis=1, keepdims=True)
+                n /= np.linalg.norm(n, axis=1, keepdims=True)
+                self._normals[cid] = tuple(tuple(row) for row in n.tolist())
                 # A point at distance e inside the frustum has depth >= e cos(corner):
                 # nearer than this, the near plane may cut a face away.
                 self._near_reach[cid] = self.near * math.sqrt(1 + tx * tx + ty * ty)
         return self._normals[cid]
 
     def may_see(self, data: mujoco.MjData, cid: int) -> bool:
-        """False only if no watched geom's bounding sphere meets camera ``cid``'s view
-        frustum (between its near and far planes)."""
+        """False only if every watched geom's bounding sphere misses camera ``cid``'s view
+        frustum (between its near and far planes) or stands wholly behind an occluder.
+
+        Plain Python on floats: a handful of watched geoms, called at every frame."""
         if self.off_reason is not None:
             return True
         normals = self._side_normals(cid)
-        if normals is None or np.isinf(self.radius).any():
+        if normals is None or math.isinf(max(self._radii, default=0.0)):
             return True
-        if self.geoms.size == 0:
-            return False
-        rotation = data.cam_xmat[cid].reshape(3, 3)
-        q = (data.geom_xpos[self.geoms] - data.cam_xpos[cid]) @ rotation  # camera frame
-        r = self.radius
-        depth = -q[:, 2]
-        inside = (depth >= self.near - r) & (depth <= self.far + r)
-        inside &= (q @ normals.T <= r[:, None]).all(axis=1)
-        if not inside.any():
-            return False
-        if self.occluders.shape[0] == 0:
-            return True
-        seen = self.geoms[inside]
-        hidden = self._hidden(
-            data.cam_xpos[cid],
-            data.geom_xpos[seen],
-            r[inside],
-            self._heights(data, seen),
-            self._near_reach[cid],
-        )
-        return not bool(hidden.all())
+        cx, cy, cz = data.cam_xpos[cid].tolist()
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = data.cam_xmat[cid].tolist()
+        near, far = self.near, self.far
+        for j, r in enumerate(self._radii):
+            x, y, z, low, high = self._place(data, j)
+            dx, dy, dz = x - cx, y - cy, z - cz
+            qx = r00 * dx + r10 * dy + r20 * dz  # camera frame: the columns are its axes
+            qy = r01 * dx + r11 * dy + r21 * dz
+            qz = r02 * dx + r12 * dy + r22 * dz
+            if not near - r <= -qz <= far + r:
+                continue
+            if any(nx * qx + ny * qy + nz * qz > r for nx, ny, nz in normals):
+                continue
+            if not self._hidden(data, (cx, cy, cz), (x, y, z), r, low, high, cid):
+                return True
+        return False
 
-    def _heights(self, data: mujoco.MjData, geoms: np.ndarray) -> np.ndarray:
-        """``(G, 2)`` lowest and highest world z (m) of each geom's bounding box (exact
-        for upright boxes and cylinders standing on the floor, which then meet a wall's
-        bottom within :data:`HEIGHT_TOLERANCE_M`)."""
-        aabb = self.model.geom_aabb[geoms]  # local frame: centre (3), half sizes (3)
-        rz = data.geom_xmat[geoms][:, 6:9]  # the rotation's z row
-        mid = data.geom_xpos[geoms, 2] + (rz * aabb[:, :3]).sum(1)
-        half = (np.abs(rz) * aabb[:, 3:]).sum(1)
-        return np.stack([mid - half, mid + half], axis=1)
+    def _place(self, data: mujoco.MjData, j: int) -> tuple[float, float, float, float, float]:
+        """Watched geom ``j``'s centre and the lowest and highest z of its bounding box
+        (m; exact for upright boxes and cylinders standing on the floor, which then meet
+        a wall's bottom within :data:`HEIGHT_TOLERANCE_M`); kept for a fixed geom."""
+        place = self._fixed_places.get(j)
+        if place is not None:
+            return place
+        g = int(self.geoms[j])
+        aabb = self.model.geom_aabb[g]  # local frame: centre (3), half sizes (3)
+        rz = data.geom_xmat[g][6:9]  # the rotation's z row
+        x, y, z = data.geom_xpos[g].tolist()
+        mid = z + float(rz @ aabb[:3])
+        half = float(np.abs(rz) @ aabb[3:])
+        place = (x, y, z, mid - half, mid + half)
+        if self._fixed[j]:
+            self._fixed_places[j] = place
+        return place
 
-    def _hidden(
-        self,
-        cam: np.ndarray,
-        centres: np.ndarray,
-        radii: np.ndarray,
-        heights: np.ndarray,
-        near_reach: float,
-    ) -> np.ndarray:
-        """Per watched geom (bounding spheres ``centres`` (G, 3), ``radii`` (G,), z range
-        ``heights`` (G, 2), m): whether one occluder hides it wholly from a camera at
-        ``cam`` (module docstring)."""
-        o = self.occluders
-        w = o[:, None, 0:2]  # (K, 1, 2)
-        axis_x = o[:, 2:4]
-        axis_y = np.stack([-axis_x[:, 1], axis_x[:, 0]], axis=1)
-        c = cam[:2]
-        p = centres[None, :, :2]  # (1, G, 2)
-        r = radii[None, :]
-        zlo, zhi = o[:, 6:7], o[:, 7:8]
+    def _hidden(self, data, cam, centre, radius, low, high, cid) -> bool:
+        """Whether an occluder hides the watched geom (bounding sphere ``centre``,
+        ``radius``; z range ``low``–``high``; m) wholly from camera ``cid`` at ``cam``.
+
+        The candidates are the first boxes a ray from the camera to the sphere's centre
+        meets (group 0, up to :data:`MAX_CANDIDATES`); each is tested exactly (module
+        docstring), so the choice cannot make the answer wrong, only miss a wall."""
+        if not self._occluder_of:
+            return False
+        dx, dy, dz = centre[0] - cam[0], centre[1] - cam[1], centre[2] - cam[2]
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if dist <= radius:
+            return False
+        unit = np.array((dx / dist, dy / dist, dz / dist))
+        start, travelled = np.array(cam), 0.0
+        for _ in range(MAX_CANDIDATES):
+            hit = mujoco.mj_ray(
+                self.model, data, start, unit, self._ray_groups, 1, -1, self._ray_geom
+            )
+            k = self._occluder_of.get(int(self._ray_geom[0]))
+            if k is None or not 0 <= hit < dist - travelled:
+                return False  # nothing more before the sphere's centre, or not a box
+            if self._box_hides(k, cam, centre, radius, low, high, self._near_reach[cid]):
+                return True
+            travelled += hit + RAY_STEP_M  # on past this box
+            start = np.array(cam) + travelled * unit
+        return False
+
+    def _box_hides(self, k, cam, centre, radius, low, high, near_reach) -> bool:
+        """Whether occluder ``k`` hides the sphere (``centre``, ``radius``; z range
+        ``low``–``high``) wholly from the camera at ``cam`` (module docstring)."""
+        cx, cy, ux, uy, hx, hy, zlo, zhi = self._boxes[k]
         tol = HEIGHT_TOLERANCE_M
-        tall = (zlo <= np.minimum(cam[2], heights[:, 0])[None, :] + tol) & (
-            zhi >= np.maximum(cam[2], heights[:, 1])[None, :] - tol
-        )
-        vp = p - c  # (1, G, 2)
-        dist = np.hypot(vp[..., 0], vp[..., 1])
-        half = np.arcsin(np.clip(r / np.maximum(dist, 1e-9), 0.0, 1.0)) + ANGLE_MARGIN_RAD
-        hidden = np.zeros(centres.shape[0], dtype=bool)
-        for n_axis, u_axis, thick, length in (
-            (axis_x, axis_y, o[:, 4], o[:, 5]),
-            (axis_y, axis_x, o[:, 5], o[:, 4]),
-        ):
-            dc = np.einsum("kj,kj->k", c - o[:, 0:2], n_axis)  # camera off the box centre
-            side = np.sign(dc)
-            in_front = np.abs(dc) - thick >= near_reach  # (K,)
-            dp = np.einsum("kgj,kj->kg", p - w, n_axis)
-            beyond = side[:, None] * dp <= -thick[:, None] - r
-            face = o[:, 0:2] + (side * thick)[:, None] * n_axis  # near face centre (K, 2)
-            ends = [face + sgn * length[:, None] * u_axis - c for sgn in (1.0, -1.0)]
-            angles = [
-                np.arctan2(
-                    vp[..., 0] * e[:, None, 1] - vp[..., 1] * e[:, None, 0],
-                    vp[..., 0] * e[:, None, 0] + vp[..., 1] * e[:, None, 1],
-                )
-                for e in ends
-            ]  # each (K, G): the face end's angle from the sphere's direction
-            lo, hi = np.minimum(*angles), np.maximum(*angles)
-            e0, e1 = ends
-            span = np.arctan2(np.abs(e0[:, 0] * e1[:, 1] - e0[:, 1] * e1[:, 0]), (e0 * e1).sum(1))
-            no_wrap = np.abs((hi - lo) - span[:, None]) < 1e-9
-            covers = (lo <= -half) & (hi >= half) & no_wrap
-            hit = covers & beyond & tall & in_front[:, None]
-            hidden |= hit.any(axis=0)
-        return hidden
+        if not (zlo <= min(cam[2], low) + tol and zhi >= max(cam[2], high) - tol):
+            return False
+        px, py = centre[0] - cam[0], centre[1] - cam[1]
+        plan = math.hypot(px, py)  # the plan view's disc of ``radius`` at this distance
+        if plan <= radius:
+            return False
+        half = math.asin(radius / plan) + ANGLE_MARGIN_RAD
+        if half >= math.pi / 2:
+            return False
+        bx, by = cx - cam[0], cy - cam[1]  # the box's centre, from the camera
+        for nx, ny, thick, length in ((ux, uy, hx, hy), (-uy, ux, hy, hx)):
+            dc = -(bx * nx + by * ny)  # the camera's offset from the centre along n
+            if abs(dc) - thick < near_reach:
+                continue
+            side = 1.0 if dc > 0 else -1.0
+            dp = (px - bx) * nx + (py - by) * ny
+            if side * dp > -thick - radius:
+                continue  # the sphere is not wholly beyond the box
+            fx, fy = bx + side * thick * nx, by + side * thick * ny  # near face centre
+            ex, ey = -ny * length, nx * length  # along the face
+            if _within_cone(fx + ex, fy + ey, fx - ex, fy - ey, px / plan, py / plan, half):
+                return True
+        return False
+
+
+def _within_cone(ax, ay, bx, by, dx, dy, half) -> bool:
+    """Whether every direction within ``half`` (rad) of the unit ``(dx, dy)`` lies in the
+    cone from the origin through the points ``a`` and ``b`` (narrower than a half-turn)."""
+    s = 1.0 if ax * by - ay * bx > 0 else -1.0
+    cos, sin = math.cos(half), math.sin(half)
+    for sn in (sin, -sin):
+        ux, uy = dx * cos - dy * sn, dx * sn + dy * cos
+        if s * (ax * uy - ay * ux) < 0 or s * (ux * by - uy * bx) < 0:
+            return False
+    return True

@@ -238,7 +238,7 @@ def test_observe_is_capture_then_detect(scene) -> None:
         frame = cam.capture(data, CAM0)
         expected = detect(frame.rgb, frame.depth, frame.camera)
         seen, found = cam.observe(data, CAM0)
-        assert {d.target for d in found} == {"red", "blue", "green"}
+        assert {d.color for d in found} == {"red", "blue", "green"}
         assert found == expected
         assert np.array_equal(seen.rgb, frame.rgb) and np.array_equal(seen.depth, frame.depth)
         away, none = cam.observe(data, CAM1)  # robot 1 faces the wall: nothing to see

@@ -55,11 +55,11 @@ def _canvas() -> np.ndarray:
 
 
 @pytest.mark.parametrize("name", list(TARGET_COLORS))
-def test_one_disc_of_each_colour(name: str) -> None:
+def test_one_disc_of_each_color(name: str) -> None:
     img = _canvas()
     cv2.circle(img, (100, 80), 12, _rgb255(name), thickness=-1)
     (det,) = detect(img)
-    assert det.target == name
+    assert det.color == name
     # x1, y1 exclusive; the opening trims the disc's one-pixel tips
     assert np.allclose(det.bbox, (88, 68, 113, 93), atol=1)
     drawn = int(np.count_nonzero(np.any(img != GREY, axis=2)))
@@ -68,13 +68,13 @@ def test_one_disc_of_each_colour(name: str) -> None:
     assert det.range_m is None and det.world_xyz is None and det.bearing_rad is None
 
 
-def test_blobs_of_several_colours_sorted_by_palette_then_size() -> None:
+def test_blobs_of_several_colors_sorted_by_palette_then_size() -> None:
     img = _canvas()
     cv2.rectangle(img, (10, 10), (29, 49), _rgb255("blue"), -1)
     cv2.rectangle(img, (200, 100), (249, 199), _rgb255("blue"), -1)
     cv2.rectangle(img, (100, 150), (119, 169), _rgb255("red"), -1)
     dets = detect(img)
-    assert [(d.target, d.pixels) for d in dets] == [("red", 400), ("blue", 5000), ("blue", 800)]
+    assert [(d.color, d.pixels) for d in dets] == [("red", 400), ("blue", 5000), ("blue", 800)]
 
 
 def test_small_blobs_and_slivers_are_dropped() -> None:
@@ -82,14 +82,14 @@ def test_small_blobs_and_slivers_are_dropped() -> None:
     cv2.rectangle(img, (10, 10), (13, 13), _rgb255("green"), -1)  # 16 px < min_pixels
     cv2.line(img, (50, 0), (50, 239), _rgb255("yellow"), 1)  # 240 px, one wide
     cv2.rectangle(img, (100, 100), (103, 104), _rgb255("cyan"), -1)  # 20 px: kept
-    assert [d.target for d in detect(img)] == ["cyan"]
+    assert [d.color for d in detect(img)] == ["cyan"]
     assert detect(img, config=DetectorConfig(min_pixels=21)) == []
 
 
-def test_office_colours_are_never_detected() -> None:
+def test_office_colors_are_never_detected() -> None:
     img = _canvas()
-    colours = [(0.82, 0.80, 0.76), (0.42, 0.42, 0.44), (0.55, 0.50, 0.44), (0.22, 0.22, 0.24)]
-    for i, c in enumerate(colours):
+    colors = [(0.82, 0.80, 0.76), (0.42, 0.42, 0.44), (0.55, 0.50, 0.44), (0.22, 0.22, 0.24)]
+    for i, c in enumerate(colors):
         for gain in (0.3, 1.0, 1.4):
             rgb = tuple(int(min(255, v * gain * 255)) for v in c)
             x = 20 + 70 * i
@@ -143,7 +143,7 @@ def test_coarse_pass_misses_nothing(rects, min_pixels) -> None:
     for name, x, y, w, h in rects:
         cv2.rectangle(img, (x, y), (x + w - 1, y + h - 1), _rgb255(name), -1)
     config = DetectorConfig(min_pixels=min_pixels)
-    got = [(d.target, d.bbox, d.pixels) for d in detect(img, config=config)]
+    got = [(d.color, d.bbox, d.pixels) for d in detect(img, config=config)]
     assert got == _reference_blobs(img, config)
 
 
@@ -274,7 +274,7 @@ def test_a_missed_frame_or_a_jump_restarts_the_run() -> None:
     assert found.position[0] == pytest.approx(3.0333, abs=1e-3)
 
 
-def test_same_colour_twice_in_a_frame_follows_the_run() -> None:
+def test_same_color_twice_in_a_frame_follows_the_run() -> None:
     c = Confirmer(ConfirmConfig(frames=2))
     c.update([_det("cyan", (5.0, 5.0, 0.2), 500)])
     (found,) = c.update([_det("cyan", (0.0, 0.0, 0.2), 900), _det("cyan", (5.1, 5.0, 0.2), 50)])
@@ -452,13 +452,13 @@ def _score_frame(scene, camera, geom_ids, dets, score: _Score) -> None:
     true_dets: dict[str, Detection] = {}
     for d in dets:
         score.detections += 1
-        if d.target not in by_color:
+        if d.color not in by_color:
             continue
-        gid, _ = by_color[d.target]
+        gid, _ = by_color[d.color]
         x0, y0, x1, y1 = d.bbox
         if np.any(geom_ids[y0:y1, x0:x1] == gid):
             score.true_detections += 1
-            true_dets.setdefault(d.target, d)  # the largest blob of the colour
+            true_dets.setdefault(d.color, d)  # the largest blob of the colour
     for gid, color, centre in scene.targets:
         if np.count_nonzero(geom_ids == gid) < MIN_VISIBLE_PX:
             continue

@@ -14,17 +14,25 @@ from mjsearch.perception.confirm import Confirmed, Confirmer
 from mjsearch.perception.detector import Detection
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind
-from mjsearch.sim.episode import FIND_MATCH_M, Episode
+from mjsearch.sim.episode import Episode
 from mjsearch.sim.full_run import run_full
+from mjsearch.sim.lookout import FIND_MATCH_M
 from mjsearch.sim.result import summary_line
 from mjsearch.world.semantics import load_world
 
 DATA = Path(__file__).parent / "data"
 
 
+def _confirm(episode: Episode, k: int, found: Confirmed, t: float) -> None:
+    """What the episode does with a robot's confirmed colour: the referee, then the event."""
+    target = episode.lookout.referee(k, found, t)
+    if target is not None:
+        episode._found(k, target, t)
+
+
 def _seen(color: str, xyz: tuple[float, float, float]) -> Detection:
     return Detection(
-        target=color, bbox=(0, 0, 10, 10), pixels=100, centroid=(5.0, 5.0), world_xyz=xyz
+        color=color, bbox=(0, 0, 10, 10), pixels=100, centroid=(5.0, 5.0), world_xyz=xyz
     )
 
 
@@ -34,7 +42,7 @@ def test_a_rejected_confirmation_is_ignored_there_and_confirmable_elsewhere():
     found = []
     for t in range(3):
         found += confirmer.update([_seen("red", here)], t * 0.2)
-    assert [f.target for f in found] == ["red"]
+    assert [f.color for f in found] == ["red"]
     confirmer.reject("red", found[0].position)
     assert "red" not in confirmer.confirmed
     for t in range(5):  # the same spot again: ignored
@@ -55,29 +63,29 @@ def episode():
     episode.close()
 
 
-def test_a_mission_colour_away_from_its_target_is_a_false_find(episode):
+def test_a_mission_color_away_from_its_target_is_a_false_find(episode):
     target = episode.targets[0]
     x, y = target.xy
     wrong = (x + 3.0, y, 0.25)
     assert math.dist(wrong[:2], target.xy) > 1.0
-    episode._confirm(1, Confirmed(target.colour, wrong, 3, 4.0), 4.0)
-    assert episode.coordinator.targets_found == 0 and not episode.found_colors
-    assert episode.false_finds == [
-        {"time_s": 4.0, "robot": 1, "color": target.colour, "position": [x + 3.0, y]}
+    _confirm(episode, 1, Confirmed(target.color, wrong, 3, 4.0), 4.0)
+    assert episode.coordinator.targets_found == 0 and not episode.lookout.found_colors
+    assert episode.lookout.false_finds == [
+        {"time_s": 4.0, "robot": 1, "color": target.color, "position": [x + 3.0, y]}
     ]
-    assert target.colour not in episode.confirmers[1].confirmed  # withdrawn: keeps looking
+    assert target.color not in episode.lookout.confirmers[1].confirmed  # withdrawn: keeps looking
     # The true one, confirmed near where it stands, is found.
-    episode._confirm(0, Confirmed(target.colour, (x + 0.1, y, 0.25), 3, 5.0), 5.0)
+    _confirm(episode, 0, Confirmed(target.color, (x + 0.1, y, 0.25), 3, 5.0), 5.0)
     assert episode.coordinator.targets_found == 1
-    assert episode.estimated_positions() == {target.index: [x + 0.1, y]}
+    assert episode.lookout.estimated_positions() == {target.index: [x + 0.1, y]}
 
 
-def test_a_colour_no_target_of_the_mission_wears_is_ignored(episode):
+def test_a_color_no_target_of_the_mission_wears_is_ignored(episode):
     # With 3 targets the mission's colours are red, yellow and green: a confirmed
     # blue is nothing the robots are looking for, whatever stands there.
-    assert episode.mission_colors == frozenset({"red", "yellow", "green"})
-    episode._confirm(0, Confirmed("blue", (1.0, 1.0, 0.25), 3, 2.0), 2.0)
-    assert episode.false_finds == [] and episode.coordinator.targets_found == 0
+    assert episode.lookout.mission_colors == frozenset({"red", "yellow", "green"})
+    _confirm(episode, 0, Confirmed("blue", (1.0, 1.0, 0.25), 3, 2.0), 2.0)
+    assert episode.lookout.false_finds == [] and episode.coordinator.targets_found == 0
 
 
 def test_the_summary_line_counts_false_finds():

@@ -24,7 +24,7 @@ from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind
 from mjsearch.sim.episode import Episode
 from mjsearch.sim.full_run import run_full
-from mjsearch.sim.result import WALL_CLOCK_FIELDS
+from mjsearch.sim.result import comparable
 
 DATA = Path(__file__).parent / "data"
 CONFIG = RunConfig(
@@ -41,7 +41,8 @@ def office_run(tmp_path_factory):
 
 
 def without_wall_clock(result: dict) -> dict:
-    return {k: v for k, v in result.items() if k not in WALL_CLOCK_FIELDS}
+    """What two runs of one configuration share (``comparable``)."""
+    return comparable(result)
 
 
 def test_office_06_run_finds_every_target(office_run):
@@ -240,7 +241,7 @@ def test_touches_are_counted_once_each():
         def place(xy) -> int:
             data.qpos[qadr : qadr + 2] = xy
             mujoco.mj_forward(model, data)
-            episode._contacts()
+            episode.touches.count()
             return episode.collisions
 
         first = place(close)
@@ -271,7 +272,7 @@ def test_a_touch_shorter_than_a_control_period_is_counted():
         assert episode.collisions > 0
         mujoco.mj_forward(model, data)  # the contacts of the state the period ended in
         geoms = data.contact.geom[: data.ncon]
-        assert not episode._counts[geoms[:, 0], geoms[:, 1]].any()  # the touch is over
+        assert not episode.touches.counts[geoms[:, 0], geoms[:, 1]].any()  # the touch is over
     finally:
         episode.close()
 
@@ -306,3 +307,20 @@ def test_a_robot_beside_a_wall_gets_travel_times_and_a_decision():
         assert episode.coordinator.decision(1) is not None
     finally:
         episode.close()
+
+
+def test_a_run_starts_from_what_a_fresh_process_holds(tmp_path):
+    """Which maps earlier runs prepared steers how short hops are planned: every run
+    starts with only its prior map prepared and an empty field cache of its own, as in
+    a fresh process, so a warm batch worker and ``mjsearch run`` agree."""
+    from mjsearch.planning import wavefront
+
+    config = RunConfig(world="office_10", seed=2, obstacles=2, max_time_s=60.0, sidecar=False)
+    run_full(dataclasses.replace(config, record=False, video=False), tmp_path / "before")
+    leftover = list(wavefront._INDEXES._items)
+    with Episode(dataclasses.replace(config, seed=3)) as episode:
+        prior = wavefront._map_key(episode.search.grid.free)
+        assert leftover != [prior]  # the run before left its robots' maps behind
+        assert list(wavefront._INDEXES._items) == [prior]
+        caches = {id(n.planner.fields) for n in episode.navigators}
+        assert len(caches) == 1 and len(episode.navigators[0].planner.fields) == 0

@@ -120,7 +120,7 @@ def test_obstacles_are_the_full_runs(seed):
     recorded = result["graph"]["obstacles"]
     assert [(o["x"], o["y"], o["half_x"], o["half_y"], o["yaw"]) for o in recorded] == full
     assert [(t["index"], t["color"], t["position"]) for t in result["targets"]] == [
-        (t["index"], t["colour"], t["xy"]) for t in targets
+        (t["index"], t["color"], t["xy"]) for t in targets
     ]
 
 

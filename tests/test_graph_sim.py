@@ -50,13 +50,13 @@ def test_sample_targets_regions_follow_q():
     assert np.all(np.abs(counts - n * np.array(prior)) < 5 * sd)
 
 
-def test_sample_targets_positions_colours_clearance():
+def test_sample_targets_positions_colors_clearance():
     prior = [1.0, 0.0]
     pts = [square_points(0, 0, half=0.5, step=0.1), np.zeros((0, 2))]
     rng = np.random.default_rng(3)
     for _ in range(50):
         ts = sample_targets(prior, pts, 3, ["red", "green", "blue", "spare"], rng)
-        assert [t.colour for t in ts] == ["red", "green", "blue"]
+        assert [t.color for t in ts] == ["red", "green", "blue"]
         assert [t.index for t in ts] == [0, 1, 2]
         xy = np.array([t.xy for t in ts])
         assert all(any(np.allclose(p, q) for q in pts[0]) for p in xy)

@@ -9,15 +9,17 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "mjsearch"
 
-# Layer → the project layers it may import (itself always allowed).
+# Layer → the project layers it may import (itself always allowed). The top-level
+# utilities (gl, paths, signals, provenance) sit below every layer but planning.
+UTILITIES = {"gl", "paths", "signals", "provenance"}
 ALLOWED = {
     "planning": set(),
-    "world": {"planning", "gl", "paths"},
-    "robot": {"world", "planning", "gl", "paths"},
-    "perception": {"world", "planning", "gl", "paths"},
-    "record": {"world", "planning", "perception", "gl", "paths"},
-    "sim": {"robot", "perception", "record", "world", "planning", "gl", "paths"},
-    "experiments": {"sim", "robot", "perception", "record", "world", "planning", "gl", "paths"},
+    "world": {"planning"} | UTILITIES,
+    "robot": {"world", "planning"} | UTILITIES,
+    "perception": {"world", "planning"} | UTILITIES,
+    "record": {"world", "planning", "perception"} | UTILITIES,
+    "sim": {"robot", "perception", "record", "world", "planning"} | UTILITIES,
+    "experiments": {"sim", "robot", "perception", "record", "world", "planning"} | UTILITIES,
 }
 PLANNING_THIRD_PARTY = {"numpy", "scipy", "networkx"}
 

@@ -11,9 +11,10 @@ marked, replanned around (PathBlocked) and never touched; two robots pass throug
 door in opposite directions, or meet head-on in a corridor, without touching; a robot
 pushing against something it cannot see reports Stuck within the set time. The
 navigator's bookkeeping: the turn guard changes the yaw rate by at most the angular
-acceleration limit per tick (and guards no stop); a coverage viewpoint whose replan
-fails is still swept; replans keep the goal near the one requested; planning to a goal
-tells "already there" from "unreachable".
+acceleration limit per tick (and guards no stop); whole-map fields go to the cache the
+navigator is given; a coverage viewpoint whose replan fails is still swept; replans
+keep the goal near the one requested; planning to a goal tells "already there" from
+"unreachable".
 """
 
 from __future__ import annotations
@@ -28,7 +29,12 @@ import pytest
 
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.regions import build_tables
-from mjsearch.planning.wavefront import extract_path, is_prepared, simplify_path
+from mjsearch.planning.wavefront import (
+    DistanceFieldCache,
+    extract_path,
+    is_prepared,
+    simplify_path,
+)
 from mjsearch.robot import navigator
 from mjsearch.robot.avoidance import AvoidanceConfig, VectorFieldHistogram
 from mjsearch.robot.drive import body_twist
@@ -337,9 +343,9 @@ def test_a_short_hop_round_a_long_wall_falls_back_to_the_whole_map(office, prepa
     nav = _navigator_on(office, grid)
     start, goal = (3.0, 3.0), (3.0, 5.0)
     if prepared:
-        nav._plan(grid, (6.0, 1.0), (6.0, 7.0))  # a long plan prepares the whole map
+        nav.planner.plan(grid, (6.0, 1.0), (6.0, 7.0))  # a long plan prepares the whole map
     assert is_prepared(grid.free) is prepared
-    path = nav._plan(grid, start, goal)
+    path = nav.planner.plan(grid, start, goal)
     assert path is not None
     length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
     assert length > 2 * (11.25 - 3.0)  # out to the gap and back
@@ -357,7 +363,7 @@ def test_no_spin_next_to_a_wall_corner_the_sensors_miss(office, gap_m, turns):
     grid = GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3)
     nav = _navigator_on(office, grid)
     here = Pose(5.0 - gap_m, 5.0 + 0.0, 0.0)  # west of the jamb's top corner, facing east
-    instead = nav._guard_turn(here)
+    instead = nav.following.turn_instead(here)
     assert (instead is None) is turns
     if not turns:
         v, omega = instead
@@ -567,6 +573,23 @@ def _jamb_grid() -> GridMap:
     return GridMap((0.0, 0.0), 0.05, occupied, inflation_radius=0.3)
 
 
+def test_whole_map_fields_go_to_the_cache_the_navigator_is_given(office):
+    world, _ = office
+    spec = world.spec()
+    attach_robot(spec, 0, 2.0, 5.3, 0.0)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    grid = _jamb_grid()
+    assert Navigator(model, data, "robot_0/", grid).planner.fields is navigator.SHARED_FIELDS
+    fields = DistanceFieldCache(max_fields=2)
+    shared = navigator.SHARED_FIELDS.hits + navigator.SHARED_FIELDS.misses
+    nav = Navigator(model, data, "robot_0/", grid, fields=fields)
+    assert nav.planner.plan(nav.grid, (2.0, 5.3), (10.0, 14.0)) is not None  # a long plan
+    assert len(fields) == 1
+    assert navigator.SHARED_FIELDS.hits + navigator.SHARED_FIELDS.misses == shared
+
+
 def _sent(nav: Navigator) -> Command:
     """The twist the navigator wrote to the wheels."""
     return Command(*body_twist(*nav.data.ctrl[nav.actuators]))
@@ -709,7 +732,7 @@ def test_replans_keep_the_goal_within_stand_search_of_the_requested_one(office):
         assert 0.0 < math.dist(spot, goal) <= reach, k
         r, c = nav.prior.world_to_cell(*spot)
         nav.marks[r - 1 : r + 2, c - 1 : c + 2] = True  # a chair turns up on the spot
-        nav._grid_dirty = True
+        nav.own_map.marks_changed()
         events: list = []
         nav._replan(0.1 + 0.05 * k, nav.pose, tuple(spot), events)  # as a blocking mark does
         assert [type(e) for e in events] == [PathBlocked] and nav.busy

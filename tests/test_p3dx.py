@@ -246,7 +246,7 @@ def test_sensor_rays_clear_of_own_robot(scene_model):
         assert not hits, f"beam from {origin} hits the robot itself: {hits}"
 
 
-def test_colours_not_target_like(robot_model):
+def test_colors_not_target_like(robot_model):
     m = robot_model
     for i in range(m.ngeom):
         r, g, b, _ = m.geom_rgba[i]

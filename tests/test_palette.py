@@ -38,7 +38,7 @@ def _class_name(rgb: tuple[float, float, float]) -> str | None:
     return palette.COLOR_NAMES[index - 1] if index else None
 
 
-def test_at_least_six_saturated_colours_as_rgba_floats() -> None:
+def test_at_least_six_saturated_colors_as_rgba_floats() -> None:
     assert len(TARGET_COLORS) >= 6
     for name, rgba in TARGET_COLORS.items():
         assert len(rgba) == 4 and rgba[3] == 1.0, name
@@ -58,7 +58,7 @@ def test_hues_are_at_least_60_degrees_apart() -> None:
         assert abs((h - TARGET_HUES_DEG[name] + 180) % 360 - 180) < 0.5
 
 
-def test_hsv_ranges_hold_their_own_colour_only() -> None:
+def test_hsv_ranges_hold_their_own_color_only() -> None:
     for name, rgba in TARGET_COLORS.items():
         h, s, v = cv2.cvtColor(_pixel(rgba[:3]), cv2.COLOR_RGB2HSV)[0, 0]
         inside = [
@@ -75,7 +75,7 @@ def test_red_wraps_round_zero() -> None:
     assert _class_name((0.85, 0.25, 0.13)) == "red"  # hue about 10 deg
 
 
-def _scene_colours() -> list[tuple[str, tuple[float, ...]]]:
+def _scene_colors() -> list[tuple[str, tuple[float, ...]]]:
     """Every geom and material colour of the bundled worlds and of the robot."""
     out = []
     paths = sorted(WORLDS_DIR.glob("*.xml")) + [P3DX_XML]
@@ -93,8 +93,8 @@ def _scene_colours() -> list[tuple[str, tuple[float, ...]]]:
     return out
 
 
-def test_no_world_or_robot_colour_is_target_like() -> None:
-    offenders = [(n, c) for n, c in _scene_colours() if is_target_like(c)]
+def test_no_world_or_robot_color_is_target_like() -> None:
+    offenders = [(n, c) for n, c in _scene_colors() if is_target_like(c)]
     assert not offenders, f"target-like colours outside the targets: {offenders[:5]}"
 
 
@@ -111,7 +111,7 @@ _names = st.sampled_from(list(TARGET_COLORS))
 
 @settings(max_examples=300, deadline=None)
 @given(name=_names, gain=st.floats(0.17, 1.6), highlight=st.floats(0.0, 0.15))
-def test_shading_keeps_a_palette_colour_in_its_band(name, gain, highlight) -> None:
+def test_shading_keeps_a_palette_color_in_its_band(name, gain, highlight) -> None:
     """White light scales RGB (gain: from an ambient-only face to over-exposure; the
     office worlds reach 1.35) and adds a white specular highlight (targets have
     specular 0.2 under lights of specular <= 0.5: at most 0.1, and only on lit faces)."""
@@ -126,7 +126,7 @@ def test_shading_keeps_a_palette_colour_in_its_band(name, gain, highlight) -> No
     val=st.floats(0.0, 1.0),
     gain=st.floats(0.1, 2.5),
 )
-def test_safe_colours_never_classify_under_any_gain(hue, sat, val, gain) -> None:
+def test_safe_colors_never_classify_under_any_gain(hue, sat, val, gain) -> None:
     import colorsys
 
     rgb = np.array(colorsys.hsv_to_rgb(hue, sat, val)) * gain

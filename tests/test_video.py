@@ -58,8 +58,8 @@ def test_h264_yuv420p_and_duration(videos, which):
 def test_first_frame_is_not_blank(videos, which):
     first = _frames(videos[which])[0]
     assert first.std() > 20
-    colours = np.unique(first.reshape(-1, 3) // 16, axis=0)
-    assert len(colours) > 30
+    colors = np.unique(first.reshape(-1, 3) // 16, axis=0)
+    assert len(colors) > 30
 
 
 def test_replay_from_mcap_matches_the_live_video(videos):
@@ -90,7 +90,7 @@ def test_frames_change_over_the_run(videos):
     assert np.abs(first - last).mean() > 1.0  # robots moved, regions searched
 
 
-def test_probability_colours_go_from_light_to_dark():
+def test_probability_colors_go_from_light_to_dark():
     rgb = probability_rgb(np.array([0.0, 0.5, 1.0])).astype(int)
     brightness = rgb.sum(axis=1)
     assert brightness[0] > brightness[1] > brightness[2]

@@ -45,12 +45,12 @@ def test_a_frame_the_gate_calls_blind_holds_no_target_like_pixel(world, seed):
     config = RunConfig(world=world, seed=seed, sidecar=False, record=False, video=False)
     rng = np.random.default_rng(seed)
     with Episode(config) as episode:
-        model, data, gate = episode.model, episode.data, episode.gate
+        model, data, gate = episode.model, episode.data, episode.lookout.gate
         assert gate is not None and gate.occluders.shape[0] > 10
         qadr = _free_joint_adr(model, "robot_0/")
         pan = int(model.jnt_qposadr[model.joint("robot_0/" + PAN_JOINT).id])
         floor = np.concatenate(episode.search.floor_points)  # per region
-        cid = episode._camera_ids[0]
+        cid = episode.lookout.camera_ids[0]
         blind = seen = detected = 0
         with Camera(model, episode.camera) as camera:
             for _ in range(400):
@@ -72,7 +72,7 @@ def test_a_frame_the_gate_calls_blind_holds_no_target_like_pixel(world, seed):
     assert blind > 200 and detected > 0, (blind, seen, detected)
 
 
-def test_the_gate_is_off_under_a_coloured_light():
+def test_the_gate_is_off_under_a_colored_light():
     config = RunConfig(world="office_10", sidecar=False, record=False, video=False)
     with Episode(config) as episode:
         model = episode.model
@@ -80,16 +80,16 @@ def test_the_gate_is_off_under_a_coloured_light():
         model.light_diffuse[0] = (0.6, 0.3, 0.3)
         gate = ViewGate(model, 320, 240, (0, 1, 2), flags)
         assert gate.off_reason == "a light is coloured"
-        assert gate.may_see(episode.data, episode._camera_ids[0])
+        assert gate.may_see(episode.data, episode.lookout.camera_ids[0])
 
 
 def test_no_gate_while_frames_are_recorded():
     for record, video in ((True, False), (False, True)):
         config = RunConfig(world="office_06", sidecar=False, record=record, video=video)
         with Episode(config) as episode:
-            assert episode.gate is None
+            assert episode.lookout.gate is None
     with Episode(RunConfig(world="office_06", sidecar=False, record=False, video=False)) as ep:
-        assert ep.gate is not None
+        assert ep.lookout.gate is not None
 
 
 IDENTICAL_SET = [

@@ -35,7 +35,7 @@ def with_target(pos: str = "5 3", rgba: str = "1 0 0 1", extra: str = "") -> str
 def test_the_hand_written_fixed_target_is_used(tmp_path):
     world = load_world(write(tmp_path, HAND_WRITTEN))
     (target,) = fixed_targets(world)
-    assert target.colour == "red" and target.xy == (5.0, 3.0)
+    assert target.color == "red" and target.xy == (5.0, 3.0)
     assert target.region == world.region_ids.index("side")
 
 
@@ -74,7 +74,7 @@ def test_a_broken_fixed_target_is_refused_in_one_line_before_a_run(tmp_path, cas
         assert str(path) in message and element in message and rule in message, message
 
 
-def test_colour_and_region_rules_are_part_of_validation(tmp_path):
+def test_color_and_region_rules_are_part_of_validation(tmp_path):
     for case in (
         "two targets of one colour",
         "a colour the detector does not know",

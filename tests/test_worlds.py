@@ -116,11 +116,11 @@ def test_spawns_are_in_a_corridor_and_the_world_validates(world):
     world.validate(n_robots=4)
 
 
-def test_no_colour_in_the_world_looks_like_a_target(world):
+def test_no_color_in_the_world_looks_like_a_target(world):
     model = world.model
-    colours = [model.mat_rgba[i] for i in range(model.nmat)]
-    colours += [model.geom_rgba[g] for g in range(model.ngeom) if model.geom_matid[g] < 0]
-    for rgba in colours:
+    colors = [model.mat_rgba[i] for i in range(model.nmat)]
+    colors += [model.geom_rgba[g] for g in range(model.ngeom) if model.geom_matid[g] < 0]
+    for rgba in colors:
         assert not is_target_like(rgba), rgba
 
 

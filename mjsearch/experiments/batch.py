@@ -27,7 +27,6 @@ import datetime as dt
 import json
 import os
 import platform
-import signal
 import subprocess
 import sys
 import time
@@ -43,6 +42,7 @@ from mjsearch.experiments.table import (
     result_row,
     run_key,
 )
+from mjsearch.signals import StopRequest
 from mjsearch.sim.result import write_result
 
 STATUS_PERIOD_S = 30.0
@@ -191,33 +191,6 @@ class _Stop(Exception):
     """SIGTERM or SIGINT reached the batch."""
 
 
-class _StopSignals:
-    """While installed, SIGTERM and SIGINT only set ``requested``; :meth:`check`
-    raises ``_Stop`` at the points where stopping loses nothing (between runs, and
-    while waiting for one), never in the middle of writing a row."""
-
-    def __init__(self) -> None:
-        self.requested = False
-        self._old: dict = {}
-
-    def __enter__(self) -> _StopSignals:
-        for sig in (signal.SIGTERM, signal.SIGINT):
-            with contextlib.suppress(ValueError):  # not the main thread
-                self._old[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def _handle(self, signum, frame) -> None:
-        self.requested = True
-
-    def check(self) -> None:
-        if self.requested:
-            raise _Stop
-
-    def __exit__(self, *exc) -> None:
-        for sig, handler in self._old.items():
-            signal.signal(sig, handler)
-
-
 class _Progress:
     """A bar over runs on a terminal; a status line every ``STATUS_PERIOD_S`` otherwise."""
 
@@ -339,18 +312,24 @@ def run_batch(
     start = time.monotonic()
     last_save = start
     rows_before = len(table.rows)
-    signals = _StopSignals()
+    signals = StopRequest()
+
+    def check() -> None:
+        """Stop here if a signal asked to: only where stopping loses nothing (between
+        runs, and while waiting for one), never while a row is written."""
+        if signals.requested:
+            raise _Stop
 
     def tick() -> None:
         bar.tick()
-        signals.check()
+        check()
 
     runs = _executor(executor)(pending, out, jobs, ray_address, tick)
     try:
         with signals, contextlib.closing(runs):
             for planned_run, outcome in runs:
                 if outcome["interrupted"]:
-                    signals.check()
+                    check()
                     continue  # stopped by a signal: not finished, run again next time
                 _record(table, out, planned_run, outcome, experiment.name, commit)
                 error = outcome["result"] is None
@@ -365,7 +344,7 @@ def run_batch(
                 if now - last_save >= 5.0:
                     record.save()
                     last_save = now
-                signals.check()
+                check()
     except (KeyboardInterrupt, _Stop):
         summary.interrupted = True
     finally:

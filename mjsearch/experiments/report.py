@@ -514,7 +514,7 @@ def _coverage(rows: list[dict], cells: list[Cell], duplicates: int) -> dict:
 # Figures
 
 
-def _colours(labels: list[str]) -> dict[str, str]:
+def _colors(labels: list[str]) -> dict[str, str]:
     palette = [f"C{i}" for i in range(10)]
     return {lab: palette[i % len(palette)] for i, lab in enumerate(labels)}
 
@@ -575,7 +575,7 @@ def _groups_by_label(cells: list[dict]) -> list[dict[str, dict]]:
     return [{g["label"]: g for g in c["groups"] if g["n"] > 0} for c in cells]
 
 
-def _plot_lines(path: Path, spec: dict, cells: list[dict], colours: dict[str, str]) -> None:
+def _plot_lines(path: Path, spec: dict, cells: list[dict], colors: dict[str, str]) -> None:
     fig, ax = _new_figure()
     groups = _groups_by_label(cells)
     for lab in spec["labels"]:
@@ -587,7 +587,7 @@ def _plot_lines(path: Path, spec: dict, cells: list[dict], colours: dict[str, st
         sd = np.array([p[1]["sd"] if p[1]["sd"] is not None else 0.0 for p in pts])
         lo = np.array([p[1]["ci"][0] for p in pts])
         hi = np.array([p[1]["ci"][1] for p in pts])
-        col = colours[lab]
+        col = colors[lab]
         ax.fill_between(x, lo, hi, color=col, alpha=0.18, linewidth=0)
         ax.errorbar(x, mean, yerr=sd, color=col, marker="o", capsize=3, label=lab)
         bound = np.array([p[1]["lower_bound"] for p in pts])
@@ -601,7 +601,7 @@ def _plot_lines(path: Path, spec: dict, cells: list[dict], colours: dict[str, st
     fig.savefig(path, dpi=DPI)
 
 
-def _plot_bars(path: Path, spec: dict, cells: list[dict], colours: dict[str, str]) -> None:
+def _plot_bars(path: Path, spec: dict, cells: list[dict], colors: dict[str, str]) -> None:
     labels = spec["labels"]
     fig, ax = _new_figure(max(6.5, 1.0 + 0.35 * len(cells) * len(labels)))
     width = 0.8 / len(labels)
@@ -616,7 +616,7 @@ def _plot_bars(path: Path, spec: dict, cells: list[dict], colours: dict[str, str
                 x,
                 g["mean"],
                 width * 0.92,
-                color=colours[lab],
+                color=colors[lab],
                 hatch="//" if g["lower_bound"] else None,
                 edgecolor="white",
                 label=None if lab in drawn else lab,
@@ -638,7 +638,7 @@ def _plot_bars(path: Path, spec: dict, cells: list[dict], colours: dict[str, str
     fig.savefig(path, dpi=DPI)
 
 
-def _plot_ratio(path: Path, spec: dict, rows: list[dict], colours: dict[str, str]) -> None:
+def _plot_ratio(path: Path, spec: dict, rows: list[dict], colors: dict[str, str]) -> None:
     labels, cells = spec["labels"], spec["cells"]
     fig, ax = _new_figure(max(6.5, 1.0 + 0.35 * len(cells) * len(labels)))
     width = 0.8 / len(labels)
@@ -652,7 +652,7 @@ def _plot_ratio(path: Path, spec: dict, rows: list[dict], colours: dict[str, str
             x,
             r["ratio"],
             width * 0.92,
-            color=colours[r["label"]],
+            color=colors[r["label"]],
             label=None if r["label"] in drawn else r["label"],
         )
         drawn.add(r["label"])
@@ -676,16 +676,16 @@ def _plot_ratio(path: Path, spec: dict, rows: list[dict], colours: dict[str, str
 
 def _draw(report: dict, out: Path) -> None:
     """Draw every planned figure from the report's own numbers."""
-    colours = _colours(report["labels"])
+    colors = _colors(report["labels"])
     by_name = {c["name"]: c for c in report["cells"]}
     for spec in report["figures"]:
         path = out / spec["file"]
         if spec["kind"] == "ratio":
-            _plot_ratio(path, spec, report["full_vs_graph"], colours)
+            _plot_ratio(path, spec, report["full_vs_graph"], colors)
             continue
         cells = [by_name[n] for n in spec["cells"]]
         plot = _plot_lines if spec["style"] == "lines" else _plot_bars
-        plot(path, spec, cells, colours)
+        plot(path, spec, cells, colors)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -46,7 +46,7 @@ class ConfirmConfig:
 class Confirmed:
     """A target found: its colour, the mean world position (m) and the frames used."""
 
-    target: str
+    color: str
     position: tuple[float, float, float]
     frames: int
     time_s: float | None = None
@@ -78,17 +78,17 @@ class Confirmer:
         """Add one frame's detections; return the targets confirmed by this frame."""
         best: dict[str, tuple[float, float, float]] = {}
         for det in detections:
-            if det.world_xyz is None or det.target in self._confirmed:
+            if det.world_xyz is None or det.color in self._confirmed:
                 continue
-            if self._is_rejected(det.target, det.world_xyz):
+            if self._is_rejected(det.color, det.world_xyz):
                 continue
-            run = self._runs.get(det.target)
+            run = self._runs.get(det.color)
             ref = _mean(run) if run else None
-            current = best.get(det.target)
+            current = best.get(det.color)
             if current is None or (
                 ref is not None and math.dist(det.world_xyz, ref) < math.dist(current, ref)
             ):
-                best[det.target] = det.world_xyz  # nearest to the run (else the largest blob)
+                best[det.color] = det.world_xyz  # nearest to the run (else the largest blob)
         newly = []
         runs: dict[str, list[tuple[float, float, float]]] = {}
         for color, xyz in best.items():

@@ -156,7 +156,8 @@ class Detection:
     The metric fields are None unless :func:`detect` had depth and a camera.
     """
 
-    target: str
+    color: str
+    """The palette colour of the blob (``palette.COLOR_NAMES``)."""
     bbox: tuple[int, int, int, int]
     pixels: int
     centroid: tuple[float, float]
@@ -297,7 +298,7 @@ def _locate(
     patch = rgb[y0:y1:stride, x0:x1:stride]
     if stride > 1:
         patch = np.ascontiguousarray(patch)
-    inside = classify(patch) == _NAMES.index(det.target) + 1
+    inside = classify(patch) == _NAMES.index(det.color) + 1
     d = float(np.median(depth[y0:y1:stride, x0:x1:stride][inside]))
     # Back-project the centroid (camera frame: x right, y up, looking along -z).
     xc = (u - camera.cx) / camera.fx * d

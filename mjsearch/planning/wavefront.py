@@ -82,6 +82,7 @@ Cell = tuple[int, int]
 # Maps with fewer cells than this are not kept in the per-map cache: their
 # precomputation is cheap, and many small windows must not evict a whole world.
 _CACHE_MIN_CELLS = 65_536
+_PINNED_MAPS = 2  # prior maps whose precomputation start_session keeps between runs
 # Above this many subgoals the subgoal graph stops paying off; plain Dijkstra.
 _MAX_SUBGOALS = 20_000
 
@@ -567,6 +568,7 @@ class _IndexCache:
     def __init__(self, maxsize: int = 4) -> None:
         self.maxsize = maxsize
         self._items: OrderedDict[tuple, _GridIndex] = OrderedDict()
+        self._pinned: OrderedDict[tuple, _GridIndex] = OrderedDict()  # see reset
         self._lock = threading.Lock()
 
     def get(self, free: np.ndarray, key: tuple | None = None) -> _GridIndex:
@@ -584,6 +586,22 @@ class _IndexCache:
             while len(self._items) > self.maxsize:
                 self._items.popitem(last=False)
         return index
+
+    def reset(self, keep: Sequence[np.ndarray]) -> None:
+        """Hold the precomputations of the maps ``keep`` alone, in that order (oldest
+        first), as a fresh process holds them after planning on those maps. Those
+        already held, or pinned by an earlier reset, are reused; the others are built."""
+        items: OrderedDict[tuple, _GridIndex] = OrderedDict()
+        for free in keep:
+            if free.size < _CACHE_MIN_CELLS:
+                continue
+            key = _map_key(free)
+            with self._lock:
+                index = self._items.get(key) or self._pinned.get(key)
+            items[key] = index if index is not None else _GridIndex(free)
+        with self._lock:
+            self._items = items
+            self._pinned = OrderedDict(list(items.items())[-_PINNED_MAPS:])
 
     def holds(self, free: np.ndarray) -> bool:
         """Whether ``free``'s precomputation is kept (then planning on it starts at once)."""
@@ -643,6 +661,19 @@ def distance_field(
     if limit is not None:
         field[field > limit] = np.inf
     return field
+
+
+def start_session(prepared: Sequence[np.ndarray] = ()) -> None:
+    """Forget which maps earlier work prepared, but for ``prepared`` (oldest first).
+
+    :func:`is_prepared` lets a caller pick the cheaper of two ways to plan, and the
+    two may give different paths; the answer depends on the maps planned on before.
+    A run calls this first, with the maps a fresh process would have prepared by
+    then (its world's prior map), so that a run gives the same result in a fresh
+    process and after other runs in a warm one. The precomputation of the last few
+    maps given here is kept aside (pinned), so a warm process does not build it again.
+    """
+    _INDEXES.reset([_free_array(f) for f in prepared])
 
 
 def is_prepared(free: np.ndarray) -> bool:

@@ -35,12 +35,9 @@ it. A truncated file reads back with :mod:`mjsearch.record.readback` and
 from __future__ import annotations
 
 import contextlib
-import importlib.metadata
 import json
 import math
-import platform
 import signal
-import threading
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -54,6 +51,8 @@ from foxglove import channels as fc
 from foxglove import messages as fm
 
 from mjsearch.planning.grid import Box, box_mask
+from mjsearch.provenance import versions
+from mjsearch.signals import handling
 
 if TYPE_CHECKING:
     from mjsearch.record.video import VideoWriter
@@ -136,7 +135,7 @@ ImageBox = tuple[str, float, float, float, float]
 
 
 def image_boxes(detections: Sequence[Any]) -> list[ImageBox]:
-    """Boxes from detector :class:`Detection` objects (``.target``, ``.bbox``) or tuples.
+    """Boxes from detector :class:`Detection` objects (``.color``, ``.bbox``) or tuples.
 
     Accepts ``Detection``-like objects, ``(label, (x0, y0, x1, y1))`` pairs and
     ``(label, x0, y0, x1, y1)`` tuples.
@@ -144,7 +143,7 @@ def image_boxes(detections: Sequence[Any]) -> list[ImageBox]:
     out: list[ImageBox] = []
     for d in detections:
         if hasattr(d, "bbox"):
-            label, box = str(getattr(d, "target", "")), d.bbox
+            label, box = str(getattr(d, "color", "")), d.bbox
         elif len(d) == 2:
             label, box = str(d[0]), d[1]
         else:
@@ -247,17 +246,6 @@ def _jsonable(x: Any) -> Any:
     if isinstance(x, float | np.floating):
         return float(x) if math.isfinite(x) else None
     return x
-
-
-def versions() -> dict[str, str]:
-    """Versions of Python and the packages that shape a recording."""
-    out = {"python": platform.python_version()}
-    for dist in ("mjsearch", "mujoco", "numpy", "opencv-python-headless", "foxglove-sdk", "mcap"):
-        try:
-            out[dist] = importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            out[dist] = "absent"
-    return out
 
 
 def _vec3(v: Sequence[float]) -> fm.Vector3:
@@ -1068,9 +1056,6 @@ def close_on_signals(recorder: Recorder) -> Iterator[Recorder]:
     Use around the episode loop, inside the recorder's ``with``; restores the
     previous handlers on exit. Outside the main thread it only yields.
     """
-    if threading.current_thread() is not threading.main_thread():
-        yield recorder
-        return
 
     def handler(signum: int, frame: object) -> None:
         recorder.close()
@@ -1078,12 +1063,8 @@ def close_on_signals(recorder: Recorder) -> Iterator[Recorder]:
             raise KeyboardInterrupt
         raise SystemExit(128 + signum)
 
-    previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
-    try:
+    with handling(handler):
         yield recorder
-    finally:
-        for s, h in previous.items():
-            signal.signal(s, h)
 
 
 # ---------------------------------------------------------------------- demo

@@ -17,17 +17,15 @@ physics and navigation: in a second process by default (the sidecar,
 ``sim/sensing.py``, which also holds the recorder), or in this one
 (``RunConfig(sidecar=False)``); both give the same run.
 
-Finds: a robot's confirmed colour counts when it is a colour the mission's
-targets wear (what the robots know). The simulator, as referee, then matches it
-to the true target of that colour within ``FIND_MATCH_M``; a confirmation that
-matches no true target is a *false find*: recorded, rejected (the robot keeps
-searching and ignores that spot), never counted as found. Collisions are
-counted at every physics step.
+Finds: the robots' eyes (cameras, confirmers, the referee of confirmed colours,
+false finds) are ``sim/lookout.py``; touches ``sim/touches.py``; the team's
+travel times ``sim/team_travel.py``. Collisions are counted at every physics step.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 import time
 from collections.abc import Callable
@@ -36,15 +34,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from mjsearch.perception.confirm import Confirmer
-from mjsearch.perception.view_gate import ViewGate
-from mjsearch.planning.regions import SNAP_RADIUS_M
 from mjsearch.planning.strategies import make_strategy
-from mjsearch.planning.wavefront import distance_field
+from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
-from mjsearch.robot.model import CAMERA, ROBOT_RADIUS_M
 from mjsearch.sim.config import ConfigError, RunConfig
 from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
+from mjsearch.sim.lookout import Lookout, view_gate
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.search_world import (
     TARGET_SEPARATION_M,
@@ -55,6 +50,8 @@ from mjsearch.sim.search_world import (
 )
 from mjsearch.sim.sensing import InlineSensing, SidecarSensing
 from mjsearch.sim.targets import Target, sample_targets
+from mjsearch.sim.team_travel import TeamTravel
+from mjsearch.sim.touches import TouchCounter
 from mjsearch.world.attach import attach_robot, robot_prefix
 from mjsearch.world.palette import TARGET_COLORS
 from mjsearch.world.semantics import World, load_world
@@ -64,9 +61,15 @@ CONTROL_HZ = 20.0
 """Navigation (control) rate, Hz."""
 MAX_STUCK = 3
 """Consecutive stuck reports after which a robot is declared failed."""
-FIND_MATCH_M = 1.0
-"""A confirmed colour is the true target of that colour when its estimated
-position lies within this distance of it (m); else it is a false find."""
+
+
+class TaskPhase(enum.Enum):
+    """Where a robot is in its task: waiting for a decision, travelling to its region's
+    entry, or covering the region."""
+
+    IDLE = "idle"
+    TRAVEL = "travel"
+    COVER = "cover"
 
 
 @dataclass
@@ -74,7 +77,7 @@ class RobotTask:
     """What the episode has asked robot ``k``'s navigator to do."""
 
     region: int | None = None
-    phase: str = "idle"  # idle, travel, cover
+    phase: TaskPhase = TaskPhase.IDLE
     stuck: int = 0
 
 
@@ -90,10 +93,35 @@ class Episode:
     """A full MuJoCo search run; :meth:`run` returns the coordinator's record."""
 
     def __init__(self, config: RunConfig) -> None:
+        """Build the run in named steps: world, targets, obstacles, model, robots,
+        sensing, coordinator, touch counter (each reads what the ones before made).
+
+        Raises:
+            WorldError, ConfigError: the world breaks a rule, or the configuration
+                asks what it cannot hold (before anything is built).
+        """
         self.config = config
         self.camera = config.camera()
+        self._load_world()
+        self.rng = np.random.default_rng(config.seed)
+        self._place_targets()  # the first draws of the run's generator (graph contract)
+        self.obstacles = place_obstacles(
+            self.search, config.obstacles, self.rng, self.targets, config.robots
+        )
+        self._build_model()
+        self._make_robots()
+        self._make_sensing()
+        self._make_coordinator()
+        self.touches = TouchCounter(self.model, self.data)
+        self.interrupted = False
+        self.wall_time_s = 0.0
+
+    # ------------------------------------------------------------------ building
+    def _load_world(self) -> None:
+        """The world, checked for this team (``prepare``) and this configuration."""
+        config = self.config
         self.world: World = load_world(config.world)
-        self.world.validate(n_robots=config.robots, robot_radius=ROBOT_RADIUS_M)
+        self.search: SearchWorld = prepare(self.world, n_robots=config.robots)
         config.check_world(len(self.world.regions))
         n_colors = len(TARGET_COLORS)
         if config.targets > n_colors and not self.world.fixed_targets:
@@ -101,9 +129,10 @@ class Episode:
                 f"targets: a full run tells targets apart by colour: at most {n_colors} "
                 f"targets, got {config.targets}"
             )
-        self.search: SearchWorld = prepare(self.world, n_robots=config.robots)
-        self.rng = np.random.default_rng(config.seed)
-        # Contract with the graph simulator: targets are the first draws.
+
+    def _place_targets(self) -> None:
+        """The world's fixed targets, or ``config.targets`` drawn from the prior."""
+        config = self.config
         fixed = fixed_targets(self.world)
         self.targets: list[Target] = fixed or sample_targets(
             self.world.priors,
@@ -114,16 +143,16 @@ class Episode:
             variation=config.prior_variation,
             min_separation=TARGET_SEPARATION_M,
         )
+        self._fixed_targets = bool(fixed)
         # The colours the mission's targets wear: all that the robots know of them.
-        self.mission_colors = frozenset(t.colour for t in fixed) if fixed else frozenset(
-            palette_for(config.targets)
-        )
-        self.obstacles = place_obstacles(
-            self.search, config.obstacles, self.rng, self.targets, config.robots
-        )
+        colors = [t.color for t in fixed] if fixed else palette_for(config.targets)
+        self.mission_colors = frozenset(colors)
+
+    def _build_model(self) -> None:
+        """The run's model: the world with its targets, obstacles and robots, compiled."""
         self.spec = self.world.spec()
-        for t in [] if fixed else self.targets:
-            add_target(self.spec, t.index, t.colour, t.xy[0], t.xy[1])
+        for t in [] if self._fixed_targets else self.targets:
+            add_target(self.spec, t.index, t.color, t.xy[0], t.xy[1])
         for k, (x, y, hx, hy, yaw) in enumerate(self.obstacles):
             self.spec.worldbody.add_geom(
                 name=f"obstacle/{k}",
@@ -133,32 +162,53 @@ class Episode:
                 quat=[math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)],
                 rgba=[0.35, 0.33, 0.30, 1.0],
             )
-        for k, s in enumerate(self.world.spawns[: config.robots]):
+        for k, s in enumerate(self.world.spawns[: self.config.robots]):
             attach_robot(self.spec, k, s.x, s.y, s.yaw)
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
+        self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))
 
-        dt = self.model.opt.timestep
-        self.substeps = max(1, round(1.0 / (CONTROL_HZ * dt)))
-        control_hz = 1.0 / (self.substeps * dt)
+    def _make_robots(self) -> None:
+        """A navigator per robot on the prior map, linked as a team; their tasks."""
+        n = self.config.robots
+        control_hz = 1.0 / (self.substeps * self.model.opt.timestep)
         nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=control_hz)
+        # What earlier runs of this process planned must not steer this one: the state
+        # of a fresh process (only the prior map prepared, no fields kept).
+        start_session([self.search.grid.free])
+        fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
         self.navigators = [
-            nav.Navigator(self.model, self.data, robot_prefix(k), self.search.grid, nav_config)
-            for k in range(config.robots)
+            nav.Navigator(
+                self.model, self.data, robot_prefix(k), self.search.grid, nav_config, fields
+            )
+            for k in range(n)
         ]
         nav.link(self.navigators)
-        self.bases = np.array([n.body for n in self.navigators])  # each robot's base_link
+        self.bases = np.array([nav_k.body for nav_k in self.navigators])  # base_link ids
+        self.tasks = [RobotTask() for _ in range(n)]
+        self.distance_m = np.zeros(n)
+        self.travel = TeamTravel(self.search, self.navigators)  # t_n^i, called
+
+    def _make_sensing(self) -> None:
+        """Cameras, detector and recorder (here or in the sidecar), and the robots' eyes
+        (``sim/lookout.py``); the view gate only while nothing records frames."""
+        config = self.config
         sensing = SidecarSensing if config.sidecar else InlineSensing
         self.sensing = sensing(self.model, self.camera, slots=config.robots)
-        self.camera_names = [robot_prefix(k) + CAMERA for k in range(config.robots)]
-        self._camera_ids = [self.model.camera(name).id for name in self.camera_names]
-        self.gate = self._view_gate()
-        self._shot: list[int] = []  # robots whose frames the last camera tick took
-        self.confirmers = [Confirmer() for _ in range(config.robots)]
-        self.found_colors: dict[str, tuple[int, float, tuple]] = {}
-        self.false_finds: list[dict] = []
-        self.tasks = [RobotTask() for _ in range(config.robots)]
+        skip = config.skip_blind_frames and not (config.record or config.video)
+        self.lookout = Lookout(
+            self.model,
+            self.data,
+            self.sensing,
+            config.robots,
+            self.targets,
+            self.mission_colors,
+            view_gate(self.model, self.camera) if skip else None,
+        )
+
+    def _make_coordinator(self) -> None:
+        config = self.config
         self.coordinator = Coordinator(
             strategy=make_strategy(config.strategy),
             prior=self.world.priors,
@@ -169,97 +219,8 @@ class Episode:
             rng=self.rng,
             time_limit=config.max_time_s,
         )
-        self.distance_m = np.zeros(config.robots)
-        self.collisions = 0
-        self._touching: set[tuple[int, int]] = set()
-        self._field_cache: dict = {}
-        grid, plans = self.search.grid, self.search.tables.plans
-        self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
-        self._robot_geoms = self._geoms_of_robots()
-        self._solid = self._solid_geoms()
-        # Per geom pair: a touch that counts (two robots, or a robot and a solid geom).
-        robot_of = np.full(self.model.ngeom, -1)
-        robot_of[list(self._robot_geoms)] = list(self._robot_geoms.values())
-        solid = np.zeros(self.model.ngeom, dtype=bool)
-        solid[list(self._solid)] = True
-        ra, rb = robot_of[:, None], robot_of[None, :]
-        self._counts = ((ra >= 0) | (rb >= 0)) & (
-            ((ra >= 0) & (rb >= 0) & (ra != rb)) | solid[:, None] | solid[None, :]
-        )
-        self._count_rows: list[list[bool]] = self._counts.tolist()
-        self.interrupted = False
-        self.wall_time_s = 0.0
-        self.frames_rendered = 0
-        self.frames_drawn = 0
 
     # ------------------------------------------------------------------ helpers
-    def _view_gate(self) -> ViewGate | None:
-        """The gate that skips frames blind to every target-like surface: only when the
-        config asks for it and nothing records frames (``RunConfig.skip_blind_frames``)."""
-        config = self.config
-        if not config.skip_blind_frames or config.record or config.video:
-            return None
-        flags = np.array(mujoco.MjvScene(self.model, maxgeom=0).flags)
-        self.camera.apply_flags(flags)
-        gate = ViewGate(
-            self.model, self.camera.width, self.camera.height, self.camera.geom_groups, flags
-        )
-        return None if gate.off_reason is not None else gate
-
-    def _geoms_of_robots(self) -> dict[int, int]:
-        out = {}
-        for g in range(self.model.ngeom):
-            body = mujoco.mj_id2name(
-                self.model, mujoco.mjtObj.mjOBJ_BODY, self.model.geom_bodyid[g]
-            )
-            if body and body.startswith("robot_"):
-                out[g] = int(body.split("/")[0].removeprefix("robot_"))
-        return out
-
-    def _solid_geoms(self) -> set[int]:
-        """Walls, furniture, obstacles and targets: what a robot must not touch."""
-        floor = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, "floor")
-        return {
-            g
-            for g in range(self.model.ngeom)
-            if g != floor
-            and g not in self._robot_geoms
-            and (self.model.geom_contype[g] or self.model.geom_conaffinity[g])
-        }
-
-    def travel(self) -> np.ndarray:
-        """``t_n^i`` (s) from each robot's position over its own map.
-
-        A robot whose path an unknown obstacle has blocked (it replanned) gets one
-        distance field from its cell over its own map with its marks (moves are
-        symmetric, so it holds the path length to every entry); the others use the
-        world's precomputed fields, since marks that never blocked a path do not
-        change the shortest paths' lengths enough to matter for a decision. Either
-        way a robot whose centre lies in its map's C-space band (open floor near a
-        wall) is timed from the nearest free cell, plus the distance to it.
-        """
-        tables = self.search.tables
-        rows = []
-        for k, navigator in enumerate(self.navigators):
-            x, y = navigator.position
-            if navigator.replans == 0:
-                rows.append(tables.travel_from(x, y))
-                continue
-            grid = navigator.grid
-            cell = grid.nearest_free(x, y, SNAP_RADIUS_M)  # as travel_from, on its own map
-            if cell is None:
-                rows.append(np.full(len(self._entry_cells), np.inf))
-                continue
-            key = (k, navigator.replans, cell)  # the map as of the robot's last replan
-            if key not in self._field_cache:
-                self._field_cache = {kk: v for kk, v in self._field_cache.items() if kk[0] != k}
-                entries = self._entry_cells
-                field = distance_field(grid.free, cell, grid.resolution)
-                self._field_cache[key] = field[entries[:, 0], entries[:, 1]]
-            offset = math.dist((x, y), grid.cell_to_world(*cell))
-            rows.append((self._field_cache[key] + offset) / tables.view.speed_mps)
-        return np.stack(rows)
-
     def _event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
         changed = self.coordinator.handle(
             Event(kind=kind, time=float(self.data.time), robot=robot, **kw), self.travel
@@ -272,30 +233,30 @@ class Episode:
             state = self.coordinator.state(k)
             if state is RobotState.FAILED:
                 self.navigators[k].stop()
-                task.region, task.phase = None, "idle"
+                task.region, task.phase = None, TaskPhase.IDLE
                 continue
             if state is RobotState.BUSY:
                 continue
             if region is None:
                 self.navigators[k].stop()
-                task.region, task.phase = None, "idle"
-            elif region != task.region or task.phase == "idle":
+                task.region, task.phase = None, TaskPhase.IDLE
+            elif region != task.region or task.phase is TaskPhase.IDLE:
                 plan = self.search.tables.plans[region]
                 self.navigators[k].go_to(*plan.entry)
-                task.region, task.phase = region, "travel"
+                task.region, task.phase = region, TaskPhase.TRAVEL
 
     def _on_nav(self, k: int, ev) -> None:
         task = self.tasks[k]
-        if isinstance(ev, nav.Arrived) and task.phase == "travel":
+        if isinstance(ev, nav.Arrived) and task.phase is TaskPhase.TRAVEL:
             task.stuck = 0
             region = task.region
             self._event(EventKind.ENTERED, k, region=region)
             if self.coordinator.state(k) is RobotState.BUSY:
                 self.navigators[k].run_viewpoints(self.search.tables.plans[region])
-                task.phase = "cover"
-        elif isinstance(ev, nav.CoverageDone) and task.phase == "cover":
+                task.phase = TaskPhase.COVER
+        elif isinstance(ev, nav.CoverageDone) and task.phase is TaskPhase.COVER:
             task.stuck = 0
-            task.phase = "idle"
+            task.phase = TaskPhase.IDLE
             self._event(EventKind.COVERED, k, region=task.region)
         elif isinstance(ev, nav.PathBlocked):
             self._event(EventKind.PATH_BLOCKED, k)
@@ -304,87 +265,37 @@ class Episode:
             if task.stuck >= MAX_STUCK:
                 self._event(EventKind.ROBOT_FAILED, k)
                 return
-            if task.phase == "cover":
+            if task.phase is TaskPhase.COVER:
                 self.navigators[k].run_viewpoints(self.search.tables.plans[task.region])
-            elif task.phase == "travel":
+            elif task.phase is TaskPhase.TRAVEL:
                 self._event(EventKind.PATH_BLOCKED, k)
-                if self.tasks[k].phase == "travel" and not self.navigators[k].busy:
+                if self.tasks[k].phase is TaskPhase.TRAVEL and not self.navigators[k].busy:
                     self.navigators[k].go_to(*self.search.tables.plans[task.region].entry)
 
     def _shoot(self) -> None:
-        """Take every working robot's camera frame in the state as it is now; their
-        detections arrive at the next camera tick (:meth:`_look`)."""
-        views = [
-            (k, name)
-            for k, name in enumerate(self.camera_names)
-            if self.coordinator.state(k) is not RobotState.FAILED
-        ]
-        self._shot = [k for k, _ in views]
-        if self.gate is not None:  # a blind frame would detect nothing: not drawn
-            views = [v for v in views if self.gate.may_see(self.data, self._camera_ids[v[0]])]
-        self.sensing.shoot(self.data, views)
-        self.frames_rendered += len(self._shot)
-        self.frames_drawn += len(views)
+        """Every working robot's camera frame, now (read at the next camera tick)."""
+        self.lookout.shoot(
+            [
+                k
+                for k in range(self.config.robots)
+                if self.coordinator.state(k) is not RobotState.FAILED
+            ]
+        )
 
     def _look(self) -> None:
-        """The detections of the frames :meth:`_shoot` took, one camera period ago, into
-        the robots' confirmers; confirmations → events (now)."""
-        taken = self.sensing.collect()
-        if taken is None:
-            return
-        t, seen = taken
-        drawn = dict(seen)
-        for k in self._shot:
-            detections = drawn.get(k, [])  # a frame not drawn was blind: nothing in it
-            if self.coordinator.state(k) is RobotState.FAILED:
-                continue
-            fresh = [d for d in detections if d.target not in self.found_colors]
-            for found in self.confirmers[k].update(fresh, t):
-                self._confirm(k, found, t)
+        """The last frames' detections into the confirmers; finds → events (now)."""
+        self.lookout.look(lambda k: self.coordinator.state(k) is not RobotState.FAILED, self._found)
 
-    def _confirm(self, k: int, found, t: float) -> None:
-        """A confirmed colour of the mission: the referee's match to a true target,
-        then the event; no match is a false find (module docstring)."""
-        if found.target in self.found_colors or found.target not in self.mission_colors:
-            return  # found already, or a colour no target of this mission wears
-        x, y = (float(v) for v in found.position[:2])
-        target = next(
-            (
-                tg
-                for tg in self.targets
-                if tg.colour == found.target and math.dist(tg.xy, (x, y)) <= FIND_MATCH_M
-            ),
-            None,
-        )
-        if target is None:
-            self.false_finds.append(
-                {"time_s": t, "robot": k, "color": found.target, "position": [x, y]}
-            )
-            self.confirmers[k].reject(found.target, found.position)
-            return
-        self.found_colors[found.target] = (k, t, found.position)
-        region = self.world.region_at(x, y)
+    def _found(self, k: int, target: Target, t: float) -> None:
+        x, y = self.lookout.found_colors[target.color][2][:2]
+        region = self.world.region_at(float(x), float(y))
         self._event(EventKind.TARGET_FOUND, k, target=target.index, region=region)
 
     def _step(self) -> None:
         """One control period of physics, touches counted at every step."""
         for _ in range(self.substeps):
             mujoco.mj_step(self.model, self.data)
-            self._contacts()
-
-    def _contacts(self) -> None:
-        """Count new touches: robot with robot, or robot with anything solid.
-
-        Called at every physics step, so it stays in plain Python: a handful of
-        contacts, looked up in the geom-pair table as lists (about 3 µs; NumPy's
-        per-call overhead on arrays this small is four times that)."""
-        touching = set()
-        for a, b in self.data.contact.geom.tolist():
-            if self._count_rows[a][b]:
-                touching.add((a, b) if a < b else (b, a))
-        if touching:
-            self.collisions += len(touching - self._touching)
-        self._touching = touching
+            self.touches.count()
 
     # ---------------------------------------------------------------------- run
     def run(
@@ -435,11 +346,18 @@ class Episode:
                 observe(snapshot)
             if progress is not None:
                 progress(
-                    float(self.data.time), len(self.found_colors), len(self.coordinator.coverage)
+                    float(self.data.time),
+                    len(self.lookout.found_colors),
+                    len(self.coordinator.coverage),
                 )
         self.sensing.collect()  # the last frames taken: recorded, too late to count
         self.wall_time_s = time.perf_counter() - start
         return self.coordinator.result()
+
+    @property
+    def collisions(self) -> int:
+        """Touches so far (``sim/touches.py``)."""
+        return self.touches.collisions
 
     def close(self) -> None:
         """Stop the sensing: close a recorder left open, free the renderers (idempotent)."""
@@ -450,15 +368,3 @@ class Episode:
 
     def __exit__(self, *exc) -> None:
         self.close()
-
-    def targets_by_color(self, color: str) -> Target:
-        """The target a confirmed colour stands for (colours are unique in a full run)."""
-        return next(t for t in self.targets if t.colour == color)
-
-    def estimated_positions(self) -> dict[int, list[float]]:
-        """Target index → the camera's estimate of its position ``[x, y]`` (m, the
-        dimensions of ``Target.xy``), for found targets."""
-        out = {}
-        for color, (_, _, position) in self.found_colors.items():
-            out[self.targets_by_color(color).index] = [float(v) for v in position[:2]]
-        return out

@@ -8,34 +8,13 @@ the video are closed and ``result.json`` is written with outcome
 from __future__ import annotations
 
 import contextlib
-import signal
 import time
 from pathlib import Path
 
+from mjsearch.signals import StopRequest
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode
 from mjsearch.sim.result import build_result, write_result
-
-
-class _StopFlag:
-    """Set by SIGINT/SIGTERM while installed; restores the old handlers after."""
-
-    def __init__(self) -> None:
-        self.stop = False
-        self._old: dict = {}
-
-    def __enter__(self) -> _StopFlag:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            with contextlib.suppress(ValueError):  # not the main thread
-                self._old[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def _handle(self, signum, frame) -> None:
-        self.stop = True
-
-    def __exit__(self, *exc) -> None:
-        for sig, handler in self._old.items():
-            signal.signal(sig, handler)
 
 
 def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dict:
@@ -57,8 +36,8 @@ def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dic
             )
             observers.append(stack.enter_context(recording))
         bar = stack.enter_context(_Progress(config, enabled=progress))
-        flag = stack.enter_context(_StopFlag())
-        record = episode.run(observers, bar, lambda: flag.stop)
+        stop = stack.enter_context(StopRequest())
+        record = episode.run(observers, bar, lambda: stop.requested)
         if episode.interrupted:
             record = {**record, "outcome": "interrupted", "end_time": float(episode.data.time)}
         result = build_result(
@@ -68,10 +47,10 @@ def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dic
             targets=tuple(episode.targets),
             record=record,
             wall_time_s=time.perf_counter() - start,
-            false_finds=episode.false_finds,
+            false_finds=episode.lookout.false_finds,
             extra=_extra(episode),
         )
-        estimated = episode.estimated_positions()
+        estimated = episode.lookout.estimated_positions()
         for target in result["targets"]:
             target["estimated_position"] = estimated.get(target["index"])
         for observer in observers:
@@ -93,8 +72,8 @@ def _extra(episode: Episode) -> dict:
             "timestep_s": episode.model.opt.timestep,
             "sim_time_s": sim_time,
             "physics_steps": round(sim_time / episode.model.opt.timestep),
-            "camera_frames": episode.frames_rendered,
-            "frames_drawn": episode.frames_drawn,
+            "camera_frames": episode.lookout.frames_taken,
+            "frames_drawn": episode.lookout.frames_drawn,
         },
         "distance_m": [float(d) for d in episode.distance_m],
         "collisions": episode.collisions,

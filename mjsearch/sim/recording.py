@@ -202,18 +202,19 @@ class EpisodeRecording:
             event=event,
             map=coord.map.p,
             robots=robots,
-            targets_found=len(ep.found_colors),
+            targets_found=len(ep.lookout.found_colors),
             targets_total=len(ep.targets),
         )
 
     def _targets(self) -> list[TargetMark]:
         ep = self.episode
-        found = {ep.targets_by_color(c).index: who for c, (who, _, _) in ep.found_colors.items()}
+        look = ep.lookout
+        found = {look.target_of_color(c).index: who for c, (who, _, _) in look.found_colors.items()}
         return [
             TargetMark(
                 name=f"target/{t.index}",
                 position=(t.xy[0], t.xy[1], 0.25),
-                rgba=TARGET_COLORS[t.colour],
+                rgba=TARGET_COLORS[t.color],
                 found=t.index in found,
                 found_by=found.get(t.index),
             )

@@ -33,14 +33,10 @@ Keys (times in seconds of sim time unless named ``wall_*``):
 from __future__ import annotations
 
 import json
-import platform
 from collections.abc import Sequence
 from pathlib import Path
 
-import mujoco
-import numpy as np
-
-import mjsearch
+from mjsearch.provenance import versions
 from mjsearch.sim.config import RESULT_NEUTRAL, RunConfig
 from mjsearch.sim.targets import Target
 from mjsearch.world.semantics import World
@@ -61,15 +57,6 @@ def comparable(result: dict) -> dict:
     if "full" in out:
         out["full"] = {k: v for k, v in out["full"].items() if k not in COST_FIELDS}
     return out
-
-
-def versions() -> dict:
-    return {
-        "mjsearch": mjsearch.__version__,
-        "mujoco": mujoco.__version__,
-        "numpy": np.__version__,
-        "python": platform.python_version(),
-    }
 
 
 def build_result(
@@ -105,7 +92,7 @@ def build_result(
         "targets": [
             {
                 "index": t.index,
-                "color": t.colour,
+                "color": t.color,
                 "region": ids[t.region],
                 "position": [float(t.xy[0]), float(t.xy[1])],
                 "found_time_s": found[t.index]["time"] if t.index in found else None,

@@ -110,12 +110,12 @@ def fixed_targets(world: World) -> list[Target] | None:
     """
     if not world.fixed_targets:
         return None
-    placed = world.fixed_target_colours()
+    placed = world.fixed_target_colors()
     grid = world.grid(robot_radius=ROBOT_RADIUS_M)
     keep_off = TARGET_CLEARANCE_M + TARGET_RADIUS_M
     spawn_keep_off = min(SPAWN_CLEARANCE_M)
     out = []
-    for k, (t, colour, region) in enumerate(placed):
+    for k, (t, color, region) in enumerate(placed):
         x, y = (float(v) for v in t.position[:2])
         element = f"target/{t.name}"
         clearance = float(grid.lookup(grid.clearance, np.array([x]), np.array([y]), 0.0)[0])
@@ -137,7 +137,7 @@ def fixed_targets(world: World) -> list[Target] | None:
                     f"a target keeps at least {spawn_keep_off} m from every spawn point so "
                     "that the robots can leave: move the target or the spawn",
                 )
-        out.append(Target(k, region, (x, y), colour))
+        out.append(Target(k, region, (x, y), color))
     return out
 
 

@@ -39,14 +39,14 @@ class Target:
     index: int
     region: int
     xy: tuple[float, float]
-    colour: str
+    color: str
 
     def to_dict(self) -> dict:
         return {
             "index": self.index,
             "region": self.region,
             "xy": list(self.xy),
-            "colour": self.colour,
+            "color": self.color,
         }
 
 

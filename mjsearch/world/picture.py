@@ -28,9 +28,9 @@ def render_world(world: World, out: Path, dpi: int = 110) -> Path:
     cmap = plt.get_cmap("YlOrRd")
     top = max(world.priors.max(), 1e-9)
     for region in world.regions:
-        colour = cmap(0.1 + 0.85 * region.prior / top)
+        color = cmap(0.1 + 0.85 * region.prior / top)
         for x0, y0, x1, y1 in region.boxes:
-            ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, color=colour, lw=0))
+            ax.add_patch(patches.Rectangle((x0, y0), x1 - x0, y1 - y0, color=color, lw=0))
         bx0, by0, bx1, by1 = region.boxes[0]
         ax.text(
             (bx0 + bx1) / 2,
@@ -42,7 +42,7 @@ def render_world(world: World, out: Path, dpi: int = 110) -> Path:
         )
     data = mujoco.MjData(world.model)
     mujoco.mj_kinematics(world.model, data)
-    for geoms, colour in (
+    for geoms, color in (
         (world.obstacle_geoms, "0.15"),
         (world.unknown_obstacle_geoms, "tab:purple"),
     ):
@@ -51,10 +51,10 @@ def render_world(world: World, out: Path, dpi: int = 110) -> Path:
             if fp is None:
                 continue
             if fp[0] == "disc":
-                ax.add_patch(patches.Circle(fp[1:3], fp[3], color=colour, lw=0))
+                ax.add_patch(patches.Circle(fp[1:3], fp[3], color=color, lw=0))
                 continue
             _, cx, cy, hx, hy, yaw = fp
-            rect = patches.Rectangle((-hx, -hy), 2 * hx, 2 * hy, color=colour, lw=0)
+            rect = patches.Rectangle((-hx, -hy), 2 * hx, 2 * hy, color=color, lw=0)
             rect.set_transform(Affine2D().rotate(yaw).translate(cx, cy) + ax.transData)
             ax.add_patch(rect)
     for s in world.spawns:

@@ -162,7 +162,7 @@ class World:
                 return j
         return None
 
-    def fixed_target_colours(self) -> list[tuple[FixedTarget, str, int]]:
+    def fixed_target_colors(self) -> list[tuple[FixedTarget, str, int]]:
         """Each fixed target with its palette colour name and its region index.
 
         Raises:
@@ -174,8 +174,8 @@ class World:
         owner: dict[str, FixedTarget] = {}
         for t in self.fixed_targets:
             element = f"target/{t.name}"
-            colour = color_of(t.rgba)
-            if colour is None:
+            color = color_of(t.rgba)
+            if color is None:
                 rgba = " ".join(f"{v:g}" for v in t.rgba)
                 raise WorldError(
                     self.path,
@@ -183,14 +183,14 @@ class World:
                     f'rgba "{rgba}" is not a target colour; give it the rgba of one of '
                     f"{', '.join(TARGET_COLORS)} (mjsearch.world.palette.TARGET_COLORS)",
                 )
-            if colour in owner:
+            if color in owner:
                 raise WorldError(
                     self.path,
-                    f"target/{owner[colour].name} and {element}",
-                    f"both are {colour}, but the detector tells targets apart by colour; "
+                    f"target/{owner[color].name} and {element}",
+                    f"both are {color}, but the detector tells targets apart by colour; "
                     f"give each fixed target its own colour, one of {', '.join(TARGET_COLORS)}",
                 )
-            owner[colour] = t
+            owner[color] = t
             x, y = t.position[:2]
             region = self.region_at(x, y)
             if region is None:
@@ -200,16 +200,16 @@ class World:
                     f"the target at ({x:.2f}, {y:.2f}) stands in no region; move it into a "
                     "region/<ID> box or add a region around it",
                 )
-            out.append((t, colour, region))
+            out.append((t, color, region))
         return out
 
     def lookalike_warnings(self) -> list[str]:
         """One line per geom a camera would take for a target (its colour lies in a
         target colour's detector band): a source of false finds."""
         return [
-            f"{self.path}: geom {name!r} looks {colour} to the target detector; the "
+            f"{self.path}: geom {name!r} looks {color} to the target detector; the "
             "robots may report it as a target (a false find): give it another colour"
-            for name, colour in self.lookalikes
+            for name, color in self.lookalikes
         ]
 
     def region_masks(self, grid: GridMap) -> np.ndarray:
@@ -257,7 +257,7 @@ class World:
                     "no robot can reach this region from the spawn points (with the robot "
                     f"radius {robot_radius:.2f} m); widen its door or remove what blocks it",
                 )
-        self.fixed_target_colours()
+        self.fixed_target_colors()
 
 
 def resolve_world_path(name_or_path: str | Path) -> Path:
@@ -500,9 +500,9 @@ def _read_lookalikes(model) -> tuple[tuple[str, str], ...]:
             rgba = tuple(float(v) for v in model.mat_rgba[mat])
         if rgba[3] <= 0.0:
             continue
-        colour = color_of(rgba)
-        if colour is not None:
-            out.append((name or f"#{g}", colour))
+        color = color_of(rgba)
+        if color is not None:
+            out.append((name or f"#{g}", color))
     return tuple(out)
 
 

@@ -1,0 +1,197 @@
+"""Route planning for one robot: wavefront paths on its map, simplified to waypoints.
+
+Plans are wavefront paths (:mod:`mjsearch.planning.wavefront`) with a clearance cost
+(``path_clearance``) that keeps them off walls and centred in doors, simplified to
+line-of-sight waypoints whose shortcuts keep ``simplify_margin_m`` inside the free
+space. A hop shorter than ``window_m`` (a coverage viewpoint) first tries a search that
+stops at a short detour's cost (``SHORT_HOP_DETOUR · hop + SHORT_HOP_MARGIN_M``) when
+the whole map is prepared, else a plan on a window ``window_m`` round start and goal;
+only if that finds nothing does it plan on the whole map, whose distance fields a
+:class:`~mjsearch.planning.wavefront.DistanceFieldCache` keeps (shared by robots with
+the same map: fields are keyed by the map's content and the goal).
+
+Goals may be moved to a *stand spot*: the nearest cell with room to turn in place
+(``stand_clearance_m``) within ``stand_search_m``, since every task may begin with a
+turn. Units: metres; points world xy, cells (row, col).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from mjsearch.planning.grid import GridMap
+from mjsearch.planning.wavefront import (
+    DistanceFieldCache,
+    PlanningError,
+    distance_field,
+    extract_path,
+    is_prepared,
+    simplify_path,
+)
+from mjsearch.robot.nav_config import DEFAULT_CONFIG, NavigatorConfig
+
+SHORT_HOP_DETOUR = 1.5
+SHORT_HOP_MARGIN_M = 1.0
+"""A short hop's first search stops at ``SHORT_HOP_DETOUR · hop + SHORT_HOP_MARGIN_M``
+metres of cost (clearance cost included)."""
+SHARED_FIELDS = DistanceFieldCache(max_fields=16)
+"""The default cache of whole-map distance fields, shared by every planner not given
+its own."""
+_BOX3 = np.ones((3, 3), dtype=bool)
+
+
+class RoutePlanner:
+    """Plans on maps of cell size ``resolution`` (m) with ``config``'s planning
+    settings, keeping whole-map distance fields in ``fields``."""
+
+    def __init__(
+        self,
+        resolution: float,
+        config: NavigatorConfig = DEFAULT_CONFIG,
+        fields: DistanceFieldCache = SHARED_FIELDS,
+    ) -> None:
+        self.resolution = resolution
+        self.config = config
+        self.fields = fields
+        self._depth_of: GridMap | None = None
+        self._depth_m = np.zeros((0, 0))
+
+    def plan(self, grid: GridMap, start, goal) -> np.ndarray | None:
+        """Waypoints ``(K, 2)`` in world xy from ``start`` to ``goal`` on ``grid``, or None."""
+        s = self.free_cell(grid, *start)
+        g = grid.world_to_cell(*goal)
+        if s is None or not grid.contains(*g) or not grid.free[g]:
+            return None
+        cells = None
+        hop = math.hypot(goal[0] - start[0], goal[1] - start[1])
+        depth = self._depth(grid)
+        if hop < self.config.window_m:
+            # A short hop: first a search that stops at a cost a short detour needs
+            # (a fraction of the whole map's), or, if the whole map is not prepared
+            # (preparing it costs more), a plan on a window round start and goal;
+            # then, if that finds nothing, the whole map.
+            if is_prepared(grid.free):
+                limit = SHORT_HOP_DETOUR * hop + SHORT_HOP_MARGIN_M
+                cells = self.cells(grid.free, s, g, depth, limit=limit)
+            else:
+                cells = self._window_cells(grid, s, g, depth)
+        if cells is None:
+            cells = self.cells(grid.free, s, g, depth, cached=True)
+        if cells is None:
+            return None
+        return waypoints(grid, cells, start, goal)
+
+    def cells(
+        self,
+        free: np.ndarray,
+        start,
+        goal,
+        depth: np.ndarray | None = None,
+        *,
+        cached: bool = False,
+        limit: float | None = None,
+    ) -> np.ndarray | None:
+        """Simplified wavefront path (cells) on ``free`` from ``start`` to ``goal``, or
+        None; ``depth`` is ``free``'s distance to blocked cells (m) if known, ``cached``
+        keeps the distance field in :attr:`fields`, ``limit`` (m of cost) is where the
+        search may stop."""
+        cfg = self.config
+        res = self.resolution
+        try:
+            if cached:
+                dist = self.fields.get(free, goal, res, cfg.path_clearance)
+            else:
+                dist = distance_field(free, goal, res, cfg.path_clearance, limit=limit)
+            path = extract_path(dist, start)
+        except PlanningError:
+            return None
+        # Shortcuts may cross only cells well inside the free space, or the path's own
+        # neighbourhood (so that every step of the path itself stays allowed). Every
+        # shortcut lies within the path's bounding box: work on that (plus one cell).
+        if depth is None:
+            depth = ndimage.distance_transform_edt(free) * res
+        r0, c0 = np.maximum(path.min(axis=0) - 1, 0)
+        r1, c1 = path.max(axis=0) + 2
+        free, depth = free[r0:r1, c0:c1], depth[r0:r1, c0:c1]
+        own = np.zeros(free.shape, dtype=bool)
+        own[path[:, 0] - r0, path[:, 1] - c0] = True
+        allowed = free & ((depth > cfg.simplify_margin_m) | ndimage.binary_dilation(own, _BOX3))
+        return simplify_path(path - [r0, c0], allowed) + [r0, c0]
+
+    def _window_cells(self, grid: GridMap, s, g, depth: np.ndarray) -> np.ndarray | None:
+        """Path cells from ``s`` to ``g`` planned on a window of ``grid``, ``window_m``
+        round both, or None."""
+        pad = int(math.ceil(self.config.window_m / grid.resolution))
+        r0, c0 = max(min(s[0], g[0]) - pad, 0), max(min(s[1], g[1]) - pad, 0)
+        r1 = min(max(s[0], g[0]) + pad + 1, grid.shape[0])
+        c1 = min(max(s[1], g[1]) + pad + 1, grid.shape[1])
+        window = grid.free[r0:r1, c0:c1]
+        local = (s[0] - r0, s[1] - c0), (g[0] - r0, g[1] - c0)
+        cells = self.cells(window, *local, depth[r0:r1, c0:c1])
+        return None if cells is None else cells + [r0, c0]
+
+    def _depth(self, grid: GridMap) -> np.ndarray:
+        """Distance (m) from each free cell of ``grid`` to its nearest blocked cell,
+        kept until the map changes."""
+        if self._depth_of is not grid:
+            self._depth_of = grid
+            self._depth_m = ndimage.distance_transform_edt(grid.free) * grid.resolution
+        return self._depth_m
+
+    # -- where to stand --------------------------------------------------------------
+    def free_cell(self, grid: GridMap, x: float, y: float) -> tuple[int, int] | None:
+        """The cell of (x, y), or the nearest free one within ``stand_search_m``."""
+        cell = grid.world_to_cell(x, y)
+        if grid.contains(*cell) and grid.free[cell]:
+            return cell
+        return nearest_cell(grid, x, y, self.config.stand_search_m, grid.free)
+
+    def roomy(self, grid: GridMap, x: float, y: float) -> bool:
+        """Whether (x, y) has room to turn in place (``stand_clearance_m``)."""
+        cell = grid.world_to_cell(x, y)
+        return grid.contains(*cell) and bool(grid.clearance[cell] >= self.config.stand_clearance_m)
+
+    def stand_spot(self, grid: GridMap, x: float, y: float) -> tuple[float, float]:
+        """(x, y) itself if there is room to turn there, else the nearest cell with
+        room within ``stand_search_m`` (else the roomiest free one nearby)."""
+        cfg = self.config
+        roomy = grid.free & (grid.clearance >= cfg.stand_clearance_m)
+        cell = grid.world_to_cell(x, y)
+        if grid.contains(*cell) and roomy[cell]:
+            return (x, y)
+        best = nearest_cell(grid, x, y, cfg.stand_search_m, roomy)
+        if best is None:
+            best = nearest_cell(grid, x, y, cfg.stand_search_m, grid.free, grid.clearance)
+        return (x, y) if best is None else grid.cell_to_world(*best)
+
+
+def waypoints(grid: GridMap, cells: np.ndarray, start, goal) -> np.ndarray:
+    """World waypoints of a cell path, starting exactly at ``start``, ending at ``goal``."""
+    x, y = grid.cell_to_world(cells[:, 0], cells[:, 1])
+    points = np.stack([np.atleast_1d(x), np.atleast_1d(y)], axis=1)
+    if len(points) < 2:
+        return np.array([start, goal], dtype=float)
+    points[0], points[-1] = start, goal
+    return points
+
+
+def nearest_cell(grid: GridMap, x: float, y: float, radius: float, ok: np.ndarray, score=None):
+    """Nearest cell of ``ok`` within ``radius`` m of (x, y) (or, given ``score``, the
+    one with the highest score), as (row, col); None if there is none."""
+    r, c = grid.world_to_cell(x, y)
+    n = int(math.ceil(radius / grid.resolution))
+    r0, c0 = max(r - n, 0), max(c - n, 0)
+    rows, cols = np.nonzero(ok[r0 : r + n + 1, c0 : c + n + 1])
+    if rows.size == 0:
+        return None
+    rows, cols = rows + r0, cols + c0
+    d = np.hypot(rows - r, cols - c)
+    inside = d <= n
+    if not inside.any():
+        return None
+    rows, cols, d = rows[inside], cols[inside], d[inside]
+    k = int(np.argmax(score[rows, cols]) if score is not None else np.argmin(d))
+    return int(rows[k]), int(cols[k])

@@ -1,0 +1,58 @@
+"""``t_n^i``: each robot's travel time (s) to every region's entry, from where it stands."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjsearch.planning.regions import SNAP_RADIUS_M
+from mjsearch.planning.wavefront import distance_field
+from mjsearch.sim.search_world import SearchWorld
+
+
+class TeamTravel:
+    """Called with no arguments: the ``(N, J)`` travel times of the team now (s).
+
+    A robot whose path an unknown obstacle has blocked (it replanned) gets one
+    distance field from its cell over its own map with its marks (moves are
+    symmetric, so it holds the path length to every entry); the others use the
+    world's precomputed fields, since marks that never blocked a path do not change
+    the shortest paths' lengths enough to matter for a decision. Either way a robot
+    whose centre lies in its map's C-space band (open floor near a wall) is timed
+    from the nearest free cell, plus the distance to it.
+
+    Args:
+        search: the world's tables.
+        navigators: the team's navigators (``position``, ``replans``, ``grid``).
+    """
+
+    def __init__(self, search: SearchWorld, navigators) -> None:
+        self.tables = search.tables
+        self.navigators = navigators
+        grid, plans = search.grid, self.tables.plans
+        self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
+        self._fields: dict = {}  # (robot, replans, cell) → path lengths to the entries
+
+    def __call__(self) -> np.ndarray:
+        tables = self.tables
+        rows = []
+        for k, navigator in enumerate(self.navigators):
+            x, y = navigator.position
+            if navigator.replans == 0:
+                rows.append(tables.travel_from(x, y))
+                continue
+            grid = navigator.grid
+            cell = grid.nearest_free(x, y, SNAP_RADIUS_M)  # as travel_from, on its own map
+            if cell is None:
+                rows.append(np.full(len(self._entry_cells), np.inf))
+                continue
+            key = (k, navigator.replans, cell)  # the map as of the robot's last replan
+            if key not in self._fields:
+                self._fields = {kk: v for kk, v in self._fields.items() if kk[0] != k}
+                entries = self._entry_cells
+                field = distance_field(grid.free, cell, grid.resolution)
+                self._fields[key] = field[entries[:, 0], entries[:, 1]]
+            offset = math.dist((x, y), grid.cell_to_world(*cell))
+            rows.append((self._fields[key] + offset) / tables.view.speed_mps)
+        return np.stack(rows)

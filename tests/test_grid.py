@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.wavefront import distance_field
+from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.world.rasterize import grid_from_footprints, rasterize
 from mjsearch.world.semantics import load_world
 
@@ -91,7 +92,7 @@ def test_grid_from_footprints_snaps_to_whole_cells():
 
 def test_office_grid_has_walls_and_reachable_regions():
     world = load_world("office_25")
-    grid = world.grid()
+    grid = world.grid(robot_radius=ROBOT_RADIUS_M)
     assert grid.resolution == 0.05
     masks = world.region_masks(grid)
     reach = grid.reachable_from([grid.world_to_cell(s.x, s.y) for s in world.spawns])

@@ -39,7 +39,7 @@ from mjsearch.robot import navigator
 from mjsearch.robot.avoidance import AvoidanceConfig, VectorFieldHistogram
 from mjsearch.robot.drive import body_twist
 from mjsearch.robot.follower import Command, FollowerConfig, Mode, PathFollower, Pose
-from mjsearch.robot.model import BASE_BODY, LASER_RANGE_M
+from mjsearch.robot.model import BASE_BODY, LASER_RANGE_M, ROBOT_RADIUS_M
 from mjsearch.robot.navigator import (
     Arrived,
     CoverageDone,
@@ -80,7 +80,7 @@ class Sim:
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.world = read_semantics(self.model, path)
-        self.grid = self.world.grid()
+        self.grid = self.world.grid(robot_radius=ROBOT_RADIUS_M)
         self.navs = [
             Navigator(self.model, self.data, f"robot_{k}/", self.grid, config)
             for k in range(len(poses))
@@ -142,7 +142,7 @@ def _of(kind, robot=None):
 @pytest.fixture(scope="module")
 def office():
     world = load_world("office_25")
-    return world, world.grid()
+    return world, world.grid(robot_radius=ROBOT_RADIUS_M)
 
 
 def test_laser_sees_walls_and_the_other_robot_never_itself(office):

@@ -5,6 +5,8 @@ hung sidecar that is killed, and closing that keeps the error that caused it."""
 from __future__ import annotations
 
 import dataclasses
+import inspect
+import multiprocessing
 import os
 import signal
 import threading
@@ -15,15 +17,23 @@ import numpy as np
 import pytest
 
 from mjsearch.perception.camera import Camera, CameraConfig, RendererPool
-from mjsearch.record import readback
+from mjsearch.record import Recorder, readback
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode
 from mjsearch.sim.full_run import run_full
 from mjsearch.sim.result import WALL_CLOCK_FIELDS
 from mjsearch.sim.sensing import (
+    RECORDER_CALLS,
     InlineSensing,
+    LogCamera,
+    LogMessage,
+    LogTf,
+    RecorderProxy,
     SensingError,
     SidecarSensing,
+    _encode,
+    _receive,
+    _transmit,
     render_state,
     set_render_state,
 )
@@ -150,14 +160,16 @@ def test_a_recorder_error_in_the_sidecar_reaches_the_episode(tmp_path):
                 sensing.collect()
             sensing.close_recorder()
         assert any("sidecar" in note for note in caught.value.__notes__)
+        named = "the recorder call that failed: log_camera(t=0.0, robot=0)"
+        assert named in caught.value.__notes__
         # The sidecar goes on serving frames.
         sensing.shoot(data, [(0, "eye")])
         t, seen = sensing.collect()
         assert t == pytest.approx(data.time) and [k for k, _ in seen] == [0]
     finally:
         sensing.close()
-    with pytest.raises(AttributeError, match="log_"):
-        recorder.flush  # noqa: B018 (only log_* and set_* calls are forwarded)
+    with pytest.raises(AttributeError, match="passes on log_camera, log_tf"):
+        recorder.flush  # noqa: B018 (only the RECORDER_CALLS are passed on)
 
 
 @pytest.mark.parametrize("sensing_type", [SidecarSensing, InlineSensing])
@@ -248,7 +260,7 @@ def test_a_sidecar_that_stops_reading_is_killed_too():
     process = sensing._process
     try:
         os.kill(process.pid, signal.SIGSTOP)
-        sensing.call("log_message", (0.0, "x" * (8 << 20)), {})  # sent with the frames
+        sensing.call(LogMessage(0.0, "x" * (8 << 20)))  # sent with the frames
         with pytest.raises(SensingError, match="within 1 s and was killed"):
             _within(10, lambda: sensing.shoot(data, [(0, "eye")]))
         assert process.poll() == -signal.SIGKILL
@@ -308,3 +320,133 @@ def test_a_hung_sidecar_at_close_keeps_the_episode_error(tmp_path):
         assert process.poll() == -signal.SIGKILL
     finally:
         _kill(process)
+
+
+# -- the recorder calls and the transport -----------------------------------------------------
+def test_the_recorder_calls_mirror_the_recorders_methods():
+    """Each message takes its ``Recorder`` method's arguments: the same names, order,
+    kinds (positional or keyword-only) and defaults (``**extra`` is not passed on)."""
+    for call_type in RECORDER_CALLS:
+        method = inspect.signature(getattr(Recorder, call_type.METHOD))
+        expected = [
+            (p.name, p.kind, p.default)
+            for p in list(method.parameters.values())[1:]  # after self
+            if p.kind is not p.VAR_KEYWORD
+        ]
+        fields = inspect.signature(call_type).parameters.values()
+        got = [(p.name, p.kind, p.default) for p in fields]
+        assert got == expected, call_type.__name__
+        assert callable(getattr(RecorderProxy, call_type.METHOD))
+
+
+@pytest.mark.parametrize("sensing_type", [SidecarSensing, InlineSensing])
+def test_an_unknown_recorder_call_fails_at_the_call_site(tmp_path, sensing_type):
+    """A name the proxy does not pass on is an AttributeError where it is called, and
+    wrong arguments a TypeError there; nothing reaches the recorder, which closes
+    cleanly with what was logged."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    path = tmp_path / "run.mcap"
+    sensing = sensing_type(model, SMALL, slots=1)
+    try:
+        recorder = sensing.open_recorder(_recorder_args(path))
+        with pytest.raises(AttributeError, match="not 'log_tf_planar'.*RecorderCall"):
+            recorder.log_tf_planar(0.0, np.zeros((1, 3)))
+        with pytest.raises(TypeError, match="LogMessage"):
+            recorder.log_message(0.0)  # no text
+        with pytest.raises(TypeError, match="LogMessage"):
+            recorder.log_message(0.0, "hello", colour="red")  # no such argument
+        recorder.log_message(0.0, "the one call made")
+        recorder.close()
+    finally:
+        sensing.close()
+    assert readback.is_complete(path)
+    logs = readback.read_topics(path, ["/log"])["/log"]
+    assert [m["message"] for _, m in logs] == ["the one call made"]
+
+
+@pytest.mark.parametrize("sensing_type", [SidecarSensing, InlineSensing])
+def test_a_recorder_error_names_the_call_that_failed(tmp_path, sensing_type):
+    """A call that could not be made at once (queued for the sidecar, or held back for
+    the pending frames) fails later: its error is raised by the next answer (the next
+    frames' detections), with a note naming the call; the sensing goes on."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sensing = sensing_type(model, SMALL, slots=1)
+    try:
+        recorder = sensing.open_recorder(_recorder_args(tmp_path / "run.mcap"))
+        sensing.shoot(data, [(0, "eye")])
+        recorder.log_map(0.5, [0.25, 0.75])  # no set_regions first: fails
+        with pytest.raises(ValueError, match="log_map: 2 probabilities") as caught:
+            for _ in range(20):  # the sidecar makes it when it has time
+                sensing.collect()
+                sensing.shoot(data, [(0, "eye")])
+        assert "the recorder call that failed: log_map(t=0.5)" in caught.value.__notes__
+        sensing.collect()
+        sensing.shoot(data, [(0, "eye")])
+        t, seen = sensing.collect()
+        assert t == pytest.approx(data.time) and [k for k, _ in seen] == [0]
+    finally:
+        sensing.close()
+
+
+def test_a_recorder_that_cannot_open_fails_in_the_caller(tmp_path):
+    """An ``OSError`` of the recorder in the sidecar (here: the file exists) is raised
+    by ``open_recorder`` as it is, and the sidecar goes on serving frames."""
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    path = tmp_path / "run.mcap"
+    path.write_bytes(b"taken")
+    sensing = SidecarSensing(model, SMALL, slots=1)
+    try:
+        with pytest.raises(FileExistsError, match="allow_overwrite"):
+            sensing.open_recorder(_recorder_args(path))
+        sensing.shoot(data, [(0, "eye")])
+        t, seen = sensing.collect()
+        assert [k for k, _ in seen] == [0]
+    finally:
+        sensing.close()
+    assert path.read_bytes() == b"taken"
+
+
+def test_a_frame_round_trips_out_of_band_unchanged():
+    """A frame, alone or in a recorder call, crosses the pipe as an out-of-band buffer
+    (not copied into the pickle) and comes back equal: values, dtype and shape; small
+    and non-contiguous arrays, pickled in band, too."""
+    rng = np.random.default_rng(0)
+    frame = rng.integers(0, 256, size=(240, 320, 3), dtype=np.uint8)
+    head, buffers = _encode(frame)
+    assert len(buffers) == 1 and len(head) < 1000
+    call = LogCamera(1.5, 1, frame, [("red", (1, 2, 3, 4))])
+    pose = LogTf(2.0, rng.random((3, 3)), rng.random((3, 4)).astype(np.float32))
+    assert _encode(pose)[1] == []  # small: in band
+    strided = rng.random((600, 80))[::2, ::3]  # not contiguous: in band
+    sent = (frame, call, pose, strided)
+    a, b = multiprocessing.Pipe()
+    with a, b:
+        sender = threading.Thread(target=lambda: [_transmit(a, m) for m in sent])
+        sender.start()
+        got_frame, got_call, got_pose, got_strided = (_receive(b) for _ in sent)
+        sender.join()
+    for got, want in [
+        (got_frame, frame),
+        (got_call.rgb, frame),
+        (got_pose.base_pos, pose.base_pos),
+        (got_pose.base_quat, pose.base_quat),
+        (got_strided, strided),
+    ]:
+        assert got.dtype == want.dtype and got.shape == want.shape
+        np.testing.assert_array_equal(got, want)
+    assert (got_call.t, got_call.robot, got_call.detections) == (1.5, 1, call.detections)
+
+
+def test_a_call_made_later_keeps_its_arrays_as_they_were():
+    """A queued or held-back call copies its arrays: the caller may change them."""
+    pos, quat = np.zeros((2, 3)), np.ones((2, 4))
+    call = LogTf(0.0, pos, quat).detached()
+    pos[:] = 7.0
+    np.testing.assert_array_equal(call.base_pos, np.zeros((2, 3)))
+    assert call.base_quat is not quat
+    message = LogMessage(0.0, "no arrays")
+    assert message.detached() is message

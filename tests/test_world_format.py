@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from mjsearch.cli import main
+from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.world.errors import WorldError
 from mjsearch.world.semantics import load_world
 
@@ -35,7 +36,7 @@ def test_hand_written_world_is_read(tmp_path):
     names = {world.model.geom(g).name for g in world.obstacle_geoms}
     assert names == {"south", "north", "west", "east", "split_a", "split_b", "crate", "pillar"}
     assert [world.model.geom(g).name for g in world.unknown_obstacle_geoms] == ["obstacle/0"]
-    world.validate(n_robots=2)
+    world.validate(n_robots=2, robot_radius=ROBOT_RADIUS_M)
 
 
 def test_hand_written_grid_marks_obstacles(tmp_path):
@@ -109,7 +110,7 @@ def test_broken_world_is_refused_with_file_element_and_rule(tmp_path, case):
     assert text != HAND_WRITTEN, "the edit did not apply"
     path = write(tmp_path, text)
     with pytest.raises(WorldError) as info:
-        load_world(path).validate(n_robots=2)
+        load_world(path).validate(n_robots=2, robot_radius=ROBOT_RADIUS_M)
     message = str(info.value)
     assert "\n" not in message
     assert str(path) in message and element in message and rule in message
@@ -118,7 +119,7 @@ def test_broken_world_is_refused_with_file_element_and_rule(tmp_path, case):
 def test_fewer_spawns_than_robots_is_refused(tmp_path):
     world = load_world(write(tmp_path, HAND_WRITTEN))
     with pytest.raises(WorldError, match=r"spawn sites: 2 spawn site\(s\) for 3 robot\(s\)"):
-        world.validate(n_robots=3)
+        world.validate(n_robots=3, robot_radius=ROBOT_RADIUS_M)
 
 
 def test_cli_reports_a_broken_world_in_one_line(tmp_path, capsys):

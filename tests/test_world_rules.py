@@ -82,7 +82,7 @@ def test_color_and_region_rules_are_part_of_validation(tmp_path):
     ):
         world = load_world(write(tmp_path, BROKEN_TARGETS[case][0]))
         with pytest.raises(WorldError, match=BROKEN_TARGETS[case][2]):
-            world.validate(n_robots=2)
+            world.validate(n_robots=2, robot_radius=ROBOT_RADIUS_M)
 
 
 def test_a_fixed_target_may_stand_wherever_a_sampled_target_can(tmp_path):
@@ -138,9 +138,9 @@ SPLIT = """<mujoco model="split">
 
 def test_a_region_only_spawn_1_reaches_gets_its_entry_and_plan_from_spawn_1(tmp_path):
     world = load_world(write(tmp_path, SPLIT))
-    world.validate(n_robots=2)
+    world.validate(n_robots=2, robot_radius=ROBOT_RADIUS_M)
     with pytest.raises(WorldError, match="region/east: no robot can reach"):
-        world.validate(n_robots=1)
+        world.validate(n_robots=1, robot_radius=ROBOT_RADIUS_M)
     search = prepare(world)  # the default team: one robot per spawn site
     assert prepare(world, n_robots=2) is search
     assert search.starts == (0, 1)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from mjsearch.paths import WORLDS_DIR
+from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.world.office import (
     BUNDLED_PLANS,
     DOOR_WIDTH_M,
@@ -113,7 +114,7 @@ def test_spawns_are_in_a_corridor_and_the_world_validates(world):
             r.id for r in corridors for b in r.boxes if b[0] < s.x < b[2] and b[1] < s.y < b[3]
         ]
         assert inside, f"spawn/{s.index} is not in a corridor"
-    world.validate(n_robots=4)
+    world.validate(n_robots=4, robot_radius=ROBOT_RADIUS_M)
 
 
 def test_no_color_in_the_world_looks_like_a_target(world):

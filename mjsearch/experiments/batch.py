@@ -265,26 +265,10 @@ def run_batch(
         ExperimentError: a bad option, or ``out`` holds another experiment's batch.
     """
     sim = sim or experiment.sim
-    planned = experiment.runs(sim=sim, seeds=seeds)
-    if worlds is not None:
-        unknown = sorted(set(worlds) - set(experiment.worlds))
-        if unknown:
-            raise ExperimentError(
-                f"--worlds: {unknown[0]!r} is not a world of {experiment.name} "
-                f"({', '.join(experiment.worlds)})"
-            )
-        planned = [p for p in planned if p.config.world in worlds]
+    planned = _planned_runs(experiment, sim, seeds, worlds)
     cores = os.cpu_count() or 1
     jobs = jobs or cores
-    if jobs < 1:
-        raise ExperimentError(f"--jobs must be at least 1, got {jobs}")
-    if executor not in ("local", "ray"):
-        raise ExperimentError(f"--executor must be local or ray, got {executor!r}")
-    if executor == "ray" and any(p.config.record or p.config.video for p in planned):
-        raise ExperimentError(
-            "the ray executor keeps no per-run MCAP or video (workers may share no "
-            "filesystem): set record = false and video = false in [outputs]"
-        )
+    _check_options(planned, jobs, executor)
     out.mkdir(parents=True, exist_ok=True)
     record = BatchRecord(out / "batch.json", experiment, sim)
     (out / "experiment.toml").write_text(experiment.text)
@@ -295,7 +279,6 @@ def run_batch(
     for p in planned:
         unique.setdefault(run_key(p.config), p)
     pending = [p for k, p in unique.items() if k not in table.keys]
-    summary = BatchSummary(total=len(unique), skipped=len(unique) - len(pending))
     record.data["runs_expected"] = len(unique)  # the grid as this session ran it
     commit = project_commit()
     session = record.start(
@@ -308,60 +291,139 @@ def run_batch(
         runs_finished=0,
         run_errors=0,
     )
-    bar = _Progress(len(pending), f"{experiment.name} {sim}", progress, sys.stderr.isatty())
-    start = time.monotonic()
-    last_save = start
-    rows_before = len(table.rows)
-    signals = StopRequest()
+    batch = _Session(
+        table=table,
+        record=record,
+        session=session,
+        summary=BatchSummary(total=len(unique), skipped=len(unique) - len(pending)),
+        bar=_Progress(len(pending), f"{experiment.name} {sim}", progress, sys.stderr.isatty()),
+        out=out,
+        experiment=experiment.name,
+        commit=commit,
+    )
+    batch.consume(_executor(executor)(pending, out, jobs, ray_address, batch.tick))
+    return batch.summary
 
-    def check() -> None:
+
+def _planned_runs(
+    experiment: Experiment,
+    sim: str,
+    seeds: tuple[int, ...] | None,
+    worlds: tuple[str, ...] | None,
+) -> list[PlannedRun]:
+    """The experiment's runs on ``sim`` with ``seeds``, on ``worlds`` alone if given."""
+    planned = experiment.runs(sim=sim, seeds=seeds)
+    if worlds is None:
+        return planned
+    unknown = sorted(set(worlds) - set(experiment.worlds))
+    if unknown:
+        raise ExperimentError(
+            f"--worlds: {unknown[0]!r} is not a world of {experiment.name} "
+            f"({', '.join(experiment.worlds)})"
+        )
+    return [p for p in planned if p.config.world in worlds]
+
+
+def _check_options(planned: list[PlannedRun], jobs: int, executor: str) -> None:
+    """Raise ``ExperimentError`` for a bad ``--jobs`` or ``--executor``, or outputs the
+    executor cannot keep."""
+    if jobs < 1:
+        raise ExperimentError(f"--jobs must be at least 1, got {jobs}")
+    if executor not in ("local", "ray"):
+        raise ExperimentError(f"--executor must be local or ray, got {executor!r}")
+    if executor == "ray" and any(p.config.record or p.config.video for p in planned):
+        raise ExperimentError(
+            "the ray executor keeps no per-run MCAP or video (workers may share no "
+            "filesystem): set record = false and video = false in [outputs]"
+        )
+
+
+class _Session:
+    """One session of a batch: each finished run into ``runs.csv`` and the counters
+    of ``session`` (saved in ``batch.json`` at most every 5 s, and at the end), the
+    progress display, and a clean stop on SIGINT or SIGTERM."""
+
+    def __init__(
+        self,
+        *,
+        table: RunsTable,
+        record: BatchRecord,
+        session: dict,
+        summary: BatchSummary,
+        bar: _Progress,
+        out: Path,
+        experiment: str,
+        commit: str,
+    ) -> None:
+        self.table, self.record, self.session = table, record, session
+        self.summary, self.bar = summary, bar
+        self.out, self.experiment, self.commit = out, experiment, commit
+        self.start = time.monotonic()
+        self.last_save = self.start
+        self.rows_before = len(table.rows)
+        self.signals = StopRequest()
+
+    def check(self) -> None:
         """Stop here if a signal asked to: only where stopping loses nothing (between
         runs, and while waiting for one), never while a row is written."""
-        if signals.requested:
+        if self.signals.requested:
             raise _Stop
 
-    def tick() -> None:
-        bar.tick()
-        check()
+    def tick(self) -> None:
+        """Called by the executor while it waits: status line, then ``check``."""
+        self.bar.tick()
+        self.check()
 
-    runs = _executor(executor)(pending, out, jobs, ray_address, tick)
-    try:
-        with signals, contextlib.closing(runs):
-            for planned_run, outcome in runs:
-                if outcome["interrupted"]:
-                    check()
-                    continue  # stopped by a signal: not finished, run again next time
-                _record(table, out, planned_run, outcome, experiment.name, commit)
-                error = outcome["result"] is None
-                summary.finished += 1
-                summary.errors += error
-                if error:
-                    summary.failed_keys.append(run_key(planned_run.config))
-                bar.finished(error)
-                session.update(runs_finished=summary.finished, run_errors=summary.errors)
-                now = time.monotonic()
-                session["wall_time_s"] = now - start
-                if now - last_save >= 5.0:
-                    record.save()
-                    last_save = now
-                check()
-    except (KeyboardInterrupt, _Stop):
-        summary.interrupted = True
-    finally:
-        bar.close()
-        summary.wall_time_s = time.monotonic() - start
+    def consume(self, runs: Iterator[tuple[PlannedRun, dict]]) -> None:
+        """Record the runs as the executor yields them, until it ends or a signal or
+        Ctrl-C stops the session; the session's record is closed on every path."""
+        try:
+            with self.signals, contextlib.closing(runs):
+                for planned_run, outcome in runs:
+                    if outcome["interrupted"]:
+                        self.check()
+                        continue  # stopped by a signal: not finished, run again next time
+                    self._finished(planned_run, outcome)
+                    self.check()
+        except (KeyboardInterrupt, _Stop):
+            self.summary.interrupted = True
+        finally:
+            self._close()
+
+    def _finished(self, planned_run: PlannedRun, outcome: dict) -> None:
+        """One run's row and files, the counters, and ``batch.json`` if 5 s have passed."""
+        _record(self.table, self.out, planned_run, outcome, self.experiment, self.commit)
+        summary = self.summary
+        error = outcome["result"] is None
+        summary.finished += 1
+        summary.errors += error
+        if error:
+            summary.failed_keys.append(run_key(planned_run.config))
+        self.bar.finished(error)
+        self.session.update(runs_finished=summary.finished, run_errors=summary.errors)
+        now = time.monotonic()
+        self.session["wall_time_s"] = now - self.start
+        if now - self.last_save >= 5.0:
+            self.record.save()
+            self.last_save = now
+
+    def _close(self) -> None:
+        """The summary and the session's end into ``batch.json``."""
+        summary = self.summary
+        self.bar.close()
+        summary.wall_time_s = time.monotonic() - self.start
         # From the table: a signal may land between a row's write and the counters.
-        summary.finished = len(table.rows) - rows_before
-        summary.errors = sum(r["outcome"] == "error" for r in table.rows[rows_before:])
-        session.update(
+        rows = self.table.rows[self.rows_before :]
+        summary.finished = len(rows)
+        summary.errors = sum(r["outcome"] == "error" for r in rows)
+        self.session.update(
             ended=_now(),
             wall_time_s=summary.wall_time_s,
             runs_finished=summary.finished,
             run_errors=summary.errors,
         )
-        session["interrupted"] = summary.interrupted
-        record.save()
-    return summary
+        self.session["interrupted"] = summary.interrupted
+        self.record.save()
 
 
 def _record(table, out, planned_run, outcome, experiment, commit) -> None:

@@ -174,12 +174,12 @@ class ClearanceCost:
 
 
 # -- per-map precomputation ----------------------------------------------------
-class _GridIndex:
-    """Everything about one ``free`` array that does not depend on the goal.
+class _PaddedGrid:
+    """One ``free`` array as a flat, zero-padded copy and its allowed moves.
 
-    Cells live in a flat, zero-padded copy of the grid (one blocked cell around it,
-    plus a blocked tail), so a move is an index offset: ``±1`` (col), ``±Wp`` (row),
-    ``±(Wp + 1)`` and ``±(Wp − 1)`` (diagonals).
+    The copy has one blocked cell around the grid, plus a blocked tail, so a move
+    is an index offset: ``±1`` (col), ``±Wp`` (row), ``±(Wp + 1)`` and ``±(Wp − 1)``
+    (diagonals). Lengths are in cells.
     """
 
     def __init__(self, free: np.ndarray) -> None:
@@ -197,26 +197,9 @@ class _GridIndex:
         self.allowed = {s: fp & _shift(fp, s) for s in self.strides}
         self.allowed[Wp + 1] &= _shift(fp, 1) & _shift(fp, Wp)
         self.allowed[Wp - 1] &= _shift(fp, -1) & _shift(fp, Wp)
-        self._ready = False  # the subgoal machinery, built on the first field()
-        self._graph: tuple[csr_array, np.ndarray, np.ndarray] | None = None
-        self._weights: dict[tuple, np.ndarray] = {}
-        self._lock = threading.Lock()
 
-    def prepare(self) -> None:
-        """Build what ``field`` needs (subgoals, their graph and rays, scan offsets)."""
-        with self._lock:
-            if self._ready:
-                return
-            # With no corner cutting a diagonal move implies a 4-connected detour, so
-            # the components of the move graph are the 4-connected ones (0: blocked).
-            self._subgoals()
-            if self.use_subgoals:
-                self.labels = ndimage.label(self.free2)[0]
-                self._scan_layout()
-            self._ready = True
-
-    # The four diagonal directions: (flat step, matching straight steps).
-    def _diagonals(self) -> list[tuple[int, tuple[int, int]]]:
+    def diagonals(self) -> list[tuple[int, tuple[int, int]]]:
+        """The four diagonal directions: (flat step, matching straight steps)."""
         Wp = self.Wp
         return [
             (Wp + 1, (Wp, 1)),
@@ -225,35 +208,47 @@ class _GridIndex:
             (-(Wp - 1), (-Wp, 1)),
         ]
 
-    def _step_ok(self, cells: np.ndarray, step: int) -> np.ndarray:
+    def step_ok(self, cells: np.ndarray, step: int) -> np.ndarray:
         """Whether the move ``cells → cells + step`` is allowed (``cells`` in range)."""
         s = abs(step)
         return self.allowed[s][cells + step if step > 0 else cells]
 
-    def _subgoals(self) -> None:
-        f2 = self.free2
-        sg = np.zeros_like(f2)
-        mid = f2[1:-1, 1:-1]
-        for dr in (-1, 1):
-            for dc in (-1, 1):
-                rows = slice(1 + dr, f2.shape[0] - 1 + dr)
-                cols = slice(1 + dc, f2.shape[1] - 1 + dc)
-                sg[1:-1, 1:-1] |= mid & ~f2[rows, cols] & f2[rows, 1:-1] & f2[1:-1, cols]
-        self.sgmask = np.zeros_like(self.fp)
-        self.sgmask[: self.N] = sg.ravel()
-        self.sub = np.flatnonzero(self.sgmask)
-        self.use_subgoals = self.sub.size <= _MAX_SUBGOALS
-        if not self.use_subgoals:
+    def moves(self) -> list[tuple[int, float]]:
+        """The eight moves as (flat step, length in cells)."""
+        moves = list(zip(self.strides, self.lengths, strict=True))
+        return moves + [(-step, ln) for step, ln in moves]
+
+
+class _SubgoalGraph:
+    """The subgoals of one grid, the graph of octile edges between them and their
+    diagonal rays (steps 1 and 2 of the module docstring); lengths in cells.
+
+    ``usable`` is False when there are more than ``_MAX_SUBGOALS`` subgoals; then
+    only ``mask`` and ``sub`` are built.
+    """
+
+    def __init__(self, grid: _PaddedGrid) -> None:
+        self.grid = grid
+        self.mask = np.zeros_like(grid.fp)
+        self.mask[: grid.N] = _subgoal_mask(grid.free2).ravel()
+        self.sub = np.flatnonzero(self.mask)
+        self.usable = self.sub.size <= _MAX_SUBGOALS
+        if not self.usable:
             return
-        sub_id = np.full(self.fp.size, -1, dtype=np.int64)
+        sub_id = np.full(grid.fp.size, -1, dtype=np.int64)
         sub_id[self.sub] = np.arange(self.sub.size)
         self.sub_id = sub_id
-        self.next_sg = {e: self._next_subgoal(e) for e in (1, -1, self.Wp, -self.Wp)}
-        # Diagonal rays of every subgoal, each cut after its first subgoal (the
-        # ray goes on as that subgoal's own), and the edges they give.
+        self.next_sg = {e: self._next_subgoal(e) for e in (1, -1, grid.Wp, -grid.Wp)}
+        self.graph = self._graph(*self._cast_rays())
+        self.max_dist = self._max_dist()
+
+    def _cast_rays(self) -> tuple[list, list, list]:
+        """Keep the diagonal rays of every subgoal, each cut after its first subgoal
+        (the ray goes on as that subgoal's own); return the edges they and the
+        straight runs give, as lists of (source id, target id, length) arrays."""
         cells, owner, lengths = [], [], []
         src, dst, wts = self._straight_edges(self.sub)
-        for step, straights in self._diagonals():
+        for step, straights in self.grid.diagonals():
             for lo in range(0, self.sub.size, 2048):
                 c, o, k = self._rays(self.sub[lo : lo + 2048], step)
                 o = o + lo
@@ -266,6 +261,10 @@ class _GridIndex:
         self.ray_cells = np.concatenate(cells) if cells else np.zeros(0, np.int64)
         self.ray_owner = np.concatenate(owner) if owner else np.zeros(0, np.int64)
         self.ray_len = np.concatenate(lengths) if lengths else np.zeros(0)
+        return src, dst, wts
+
+    def _graph(self, src: list, dst: list, wts: list) -> csr_array:
+        """The undirected subgoal graph (CSR, sorted indices) of the found edges."""
         n = self.sub.size
         if src:
             i, j, w = np.concatenate(src), np.concatenate(dst), np.concatenate(wts)
@@ -274,26 +273,28 @@ class _GridIndex:
             i = j = np.zeros(0, np.int64)
             w = np.zeros(0)
         # Duplicates (found from both ends) have equal weights; keep one.
-        key, first = np.unique(i * max(n, 1) + j, return_index=True)
+        _, first = np.unique(i * max(n, 1) + j, return_index=True)
         graph = csr_array((w[first], (i[first], j[first])), shape=(n, n))
         graph.sort_indices()
-        self.sub_graph = graph
-        # Any finite distance is at most 2 (e + √2 reach), e being the largest
-        # subgoal distance from one subgoal of its component: a cell is a
-        # diagonal-first path (≤ √2 reach) from a subgoal.
+        return graph
+
+    def _max_dist(self) -> float:
+        """A bound on any finite distance, cells: at most 2 (e + √2 reach), e being
+        the largest subgoal distance from one subgoal of its component, since a
+        cell is a diagonal-first path (≤ √2 reach) from a subgoal."""
         e = 0.0
-        if n:
-            _, comp = connected_components(graph, directed=False)
+        if self.sub.size:
+            _, comp = connected_components(self.graph, directed=False)
             reps = np.unique(comp, return_index=True)[1]
-            d = dijkstra(graph, indices=reps, min_only=True)
+            d = dijkstra(self.graph, indices=reps, min_only=True)
             e = float(d[np.isfinite(d)].max())
-        self.max_dist = 2.0 * (e + SQRT2 * max(self.Hp, self.Wp))
+        return 2.0 * (e + SQRT2 * max(self.grid.Hp, self.grid.Wp))
 
     def _straight_edges(self, origins: np.ndarray) -> tuple[list, list, list]:
         """Edges (origin index, subgoal id, length in cells) from each origin to the
         first subgoal along each of the four straight directions."""
         src, dst, wts = [], [], []
-        for e in (1, -1, self.Wp, -self.Wp):
+        for e in (1, -1, self.grid.Wp, -self.grid.Wp):
             t = self.next_sg[e][origins]
             ok = t >= 0
             src.append(np.flatnonzero(ok))
@@ -306,7 +307,7 @@ class _GridIndex:
     ) -> tuple[list, list, list]:
         """Diagonal-first edges from ray origins: to a subgoal on the ray itself, else
         to the first subgoal on each straight run (``straights``) leaving a ray cell."""
-        hit = self.sgmask[cells]
+        hit = self.mask[cells]
         src, dst, wts = [owner[hit]], [self.sub_id[cells[hit]]], [SQRT2 * steps[hit]]
         c, o, k = cells[~hit], owner[~hit], steps[~hit]
         for e in straights:
@@ -320,12 +321,13 @@ class _GridIndex:
     def _next_subgoal(self, e: int) -> np.ndarray:
         """For each cell, the first subgoal strictly beyond it in direction ``e``
         within its free run, else -1."""
-        Hp, Wp = self.Hp, self.Wp
+        grid = self.grid
+        Hp, Wp = grid.Hp, grid.Wp
         axis = 1 if abs(e) == 1 else 0
-        sg = self.sgmask[: self.N].reshape(Hp, Wp)
-        blocked = ~self.free2
-        idx = np.arange(self.N, dtype=np.int64).reshape(Hp, Wp)
-        big = np.int64(self.N + 1)
+        sg = self.mask[: grid.N].reshape(Hp, Wp)
+        blocked = ~grid.free2
+        idx = np.arange(grid.N, dtype=np.int64).reshape(Hp, Wp)
+        big = np.int64(grid.N + 1)
         if e > 0:
             rev = (slice(None), slice(None, None, -1)) if axis == 1 else slice(None, None, -1)
             nsg = np.minimum.accumulate(np.where(sg, idx, big)[rev], axis=axis)[rev]
@@ -339,29 +341,86 @@ class _GridIndex:
             nsg = _shift2(nsg, 1, axis, -1)
             nbl = _shift2(nbl, 1, axis, -1)
             ok = nsg > nbl
-        out = np.full(self.fp.size, -1, dtype=np.int32)
-        out[: self.N] = np.where(ok & (nsg >= 0), nsg, -1).ravel()
+        out = np.full(grid.fp.size, -1, dtype=np.int32)
+        out[: grid.N] = np.where(ok & (nsg >= 0), nsg, -1).ravel()
         return out
 
     def _rays(self, origins: np.ndarray, step: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Cells of the diagonal rays from ``origins`` along ``step``, each ray cut
         after its first subgoal: (cells, origin index, number of moves)."""
-        reach = min(self.Hp, self.Wp)
+        grid = self.grid
+        reach = min(grid.Hp, grid.Wp)
         k = np.arange(1, reach + 1)
         cells = origins[:, None] + step * k[None, :]
-        np.clip(cells, 0, self.fp.size - 1 - abs(step), out=cells)
-        ok = self._step_ok(cells - step, step)
+        np.clip(cells, 0, grid.fp.size - 1 - abs(step), out=cells)
+        ok = grid.step_ok(cells - step, step)
         ok = np.logical_and.accumulate(ok, axis=1)
         # Stop after the first subgoal: cells past one are dropped.
-        seen = np.cumsum(self.sgmask[cells] & ok, axis=1)
-        keep = ok & ((seen == 0) | ((seen == 1) & self.sgmask[cells]))
+        seen = np.cumsum(self.mask[cells] & ok, axis=1)
+        keep = ok & ((seen == 0) | ((seen == 1) & self.mask[cells]))
         o, j = np.nonzero(keep)
         return cells[o, j], o, j + 1
 
-    def _scan_layout(self) -> None:
-        """Run ids and offsets for the segmented row and column scans."""
-        Hp, Wp = self.Hp, self.Wp
-        f2 = self.free2
+    # -- per goal ----------------------------------------------------------------
+    def seeded_field(self, fg: int) -> np.ndarray:
+        """Flat distances (cells) to the goal at flat index ``fg`` along the
+        diagonal-first paths from the goal and every subgoal (step 3, before the
+        straight scans); ``inf`` elsewhere."""
+        origin = np.array([fg])
+        rays = [(self._rays(origin, step), straights) for step, straights in self.grid.diagonals()]
+        seeds = self._seed_distances(fg, rays)
+        dist = np.full(self.grid.fp.size, np.inf)
+        dist[self.sub] = seeds
+        dist[fg] = 0.0
+        np.minimum.at(dist, self.ray_cells, seeds[self.ray_owner] + self.ray_len)
+        for (c, _, k), _ in rays:
+            dist[c] = np.minimum(dist[c], SQRT2 * k)
+        return dist
+
+    def _seed_distances(self, fg: int, rays: list) -> np.ndarray:
+        """Exact distance (cells) from the goal to every subgoal; ``rays`` are the
+        goal's diagonal rays with their straight directions."""
+        n = self.sub.size
+        if n == 0:
+            return np.zeros(0)
+        if self.mask[fg]:
+            return dijkstra(self.graph, indices=int(self.sub_id[fg]))
+        _, dst, wts = self._straight_edges(np.array([fg]))
+        for (c, o, k), straights in rays:
+            _, more_dst, more_wts = self._ray_edges(c, o, k, straights)
+            dst += more_dst
+            wts += more_wts
+        dst_a, w_a = np.concatenate(dst), np.concatenate(wts)
+        # The goal is node n with out-edges only (distances from it are all we need).
+        g = self.graph
+        indptr = np.concatenate([g.indptr, [g.indptr[-1] + dst_a.size]])
+        aug = csr_array(
+            (np.concatenate([g.data, w_a]), np.concatenate([g.indices, dst_a]), indptr),
+            shape=(n + 1, n + 1),
+        )
+        return dijkstra(aug, indices=n)[:n]
+
+
+def _subgoal_mask(free2: np.ndarray) -> np.ndarray:
+    """Subgoals of a padded grid: free cells with a blocked diagonal neighbour and
+    both cells beside that diagonal free (a convex obstacle corner)."""
+    sg = np.zeros_like(free2)
+    mid = free2[1:-1, 1:-1]
+    for dr in (-1, 1):
+        for dc in (-1, 1):
+            rows = slice(1 + dr, free2.shape[0] - 1 + dr)
+            cols = slice(1 + dc, free2.shape[1] - 1 + dc)
+            sg[1:-1, 1:-1] |= mid & ~free2[rows, cols] & free2[rows, 1:-1] & free2[1:-1, cols]
+    return sg
+
+
+class _ScanLayout:
+    """Run ids and offsets for the segmented row and column scans (``_scan``) of
+    one grid whose finite distances are at most ``max_dist`` cells."""
+
+    def __init__(self, grid: _PaddedGrid, max_dist: float) -> None:
+        Hp, Wp = grid.Hp, grid.Wp
+        f2 = grid.free2
         start_col = f2 & ~np.pad(f2[:, :-1], ((0, 0), (1, 0)))
         start_row = f2 & ~np.pad(f2[:-1, :], ((1, 0), (0, 0)))
         seg_col = np.cumsum(start_col, axis=1, dtype=np.int64)
@@ -371,7 +430,7 @@ class _GridIndex:
         # distance plus any position, so values crossing a blocked cell land above
         # big / 2 and true ones below.
         reach = max(Hp, Wp)
-        big = 2.0 ** math.ceil(math.log2(4.0 * (self.max_dist + reach + 1.0)))
+        big = 2.0 ** math.ceil(math.log2(4.0 * (max_dist + reach + 1.0)))
         self.big = big
         col = np.arange(Wp, dtype=float)[None, :]
         row = np.arange(Hp, dtype=float)[:, None]
@@ -382,93 +441,109 @@ class _GridIndex:
         # Rounding in d - offset + offset is a few ulps of the largest offset.
         self.tol = 64.0 * float(np.spacing(big * (max_seg + 1) + reach))
 
-    def full_graph(self) -> tuple[csr_array, np.ndarray, np.ndarray]:
-        """The whole 8-connected graph over free cells: (CSR of move lengths in cells,
-        flat padded index of each node, node of each flat index or -1)."""
-        with self._lock:
-            if self._graph is None:
-                self._graph = self._build_full_graph()
-            return self._graph
+    def spread(self, d2: np.ndarray, outside: np.ndarray) -> None:
+        """In place: straight runs along rows, then columns, from every finite value
+        of ``d2`` (padded ``(Hp, Wp)``, cells); ``inf`` where ``outside``."""
+        tmp = np.empty_like(d2)
+        # Clearing ``outside`` after each axis also keeps values that the row scan
+        # left on blocked cells out of the column scan.
+        for axis in (1, 0):
+            _scan(d2, *self.offsets[axis], axis, tmp)
+            np.copyto(d2, np.inf, where=outside)
+        np.copyto(d2, np.inf, where=d2 > self.big / 2)
 
-    def _moves(self) -> list[tuple[int, float]]:
-        """The eight moves as (flat step, length in cells)."""
-        moves = list(zip(self.strides, self.lengths, strict=True))
-        return moves + [(-step, ln) for step, ln in moves]
 
-    def _build_full_graph(self) -> tuple[csr_array, np.ndarray, np.ndarray]:
-        nodes = np.flatnonzero(self.fp)
-        node_of = np.full(self.fp.size, -1, dtype=np.int32)
+class _FullGraph:
+    """The whole 8-connected graph over the free cells of one grid.
+
+    ``graph`` is the CSR of move lengths (cells), ``nodes`` the flat padded index of
+    each node, ``node_of`` the node of each flat index or -1, and ``edge_ok`` the
+    (node, move) pairs that are edges, in the graph's data order.
+    """
+
+    def __init__(self, grid: _PaddedGrid) -> None:
+        self.grid = grid
+        fp = grid.fp
+        nodes = np.flatnonzero(fp)
+        node_of = np.full(fp.size, -1, dtype=np.int32)
         node_of[nodes] = np.arange(nodes.size, dtype=np.int32)
         ok = np.empty((nodes.size, 8), dtype=bool)
         nbr = np.empty((nodes.size, 8), dtype=np.int32)
-        moves = self._moves()
+        moves = grid.moves()
         for k, (step, _) in enumerate(moves):
-            ok[:, k] = self._step_ok(nodes, step)
+            ok[:, k] = grid.step_ok(nodes, step)
             nbr[:, k] = node_of[nodes + step]
         indptr = np.zeros(nodes.size + 1, dtype=np.int64)
         np.cumsum(ok.sum(axis=1), out=indptr[1:])
         lengths = np.broadcast_to(np.array([ln for _, ln in moves]), ok.shape)[ok]
-        graph = csr_array((lengths, nbr[ok], indptr), shape=(nodes.size, nodes.size))
-        self._edge_ok = ok  # (node, move) → edge, in the graph's data order
-        return graph, nodes, node_of
+        self.graph = csr_array((lengths, nbr[ok], indptr), shape=(nodes.size, nodes.size))
+        self.nodes, self.node_of, self.edge_ok = nodes, node_of, ok
 
-    # -- per goal ----------------------------------------------------------------
+    def clearance_weights(self, clearance: ClearanceCost, cell_size: float) -> np.ndarray:
+        """Move costs (cells) under ``clearance``, in the graph's data order."""
+        grid, nodes = self.grid, self.nodes
+        p = np.zeros(grid.fp.size)
+        p[: grid.N] = np.pad(clearance.penalty(grid.free2[1:-1, 1:-1], cell_size), 1).ravel()
+        here = 1.0 + 0.5 * p[nodes]
+        cost = np.empty(self.edge_ok.shape)
+        for k, (step, ln) in enumerate(grid.moves()):
+            np.multiply(here + 0.5 * p[nodes + step], ln, out=cost[:, k])
+        return cost[self.edge_ok]
+
+
+class _GridIndex(_PaddedGrid):
+    """Everything about one ``free`` array that does not depend on the goal: the
+    subgoal graph and scan layout (built on the first ``field``), the full graph and
+    clearance weights (built on the first Dijkstra), behind one lock."""
+
+    def __init__(self, free: np.ndarray) -> None:
+        super().__init__(free)
+        self._ready = False  # the subgoal machinery, built on the first field()
+        self._full: _FullGraph | None = None
+        self._weights: dict[tuple, np.ndarray] = {}
+        self._lock = threading.Lock()
+
+    def prepare(self) -> None:
+        """Build what ``field`` needs (subgoals, their graph and rays, scan offsets)."""
+        with self._lock:
+            if self._ready:
+                return
+            self.subgoals = _SubgoalGraph(self)
+            self.use_subgoals = self.subgoals.usable
+            if self.use_subgoals:
+                # With no corner cutting a diagonal move implies a 4-connected detour,
+                # so the components of the move graph are the 4-connected ones (0: blocked).
+                self.labels = ndimage.label(self.free2)[0]
+                self.scan = _ScanLayout(self, self.subgoals.max_dist)
+            self._ready = True
+
+    @property
+    def sub(self) -> np.ndarray:
+        """Flat padded indices of the subgoals (after ``prepare``)."""
+        return self.subgoals.sub
+
+    @property
+    def sub_graph(self) -> csr_array:
+        """The subgoal graph (after ``prepare``, when ``use_subgoals``)."""
+        return self.subgoals.graph
+
     def field(self, goal: Cell) -> np.ndarray:
         """Exact distance field (cells, padded ``(Hp, Wp)``) to ``goal``."""
         fg = (goal[0] + 1) * self.Wp + goal[1] + 1
         self.prepare()
         if not self.use_subgoals:
             return self.dijkstra_field(fg)
-        origin = np.array([fg])
-        rays = [(self._rays(origin, step), straights) for step, straights in self._diagonals()]
-        seeds = self._seed_distances(fg, rays)
-        # Seeds and their diagonal rays, then straight runs: diagonal-first paths.
-        dist = np.full(self.fp.size, np.inf)
-        dist[self.sub] = seeds
-        dist[fg] = 0.0
-        np.minimum.at(dist, self.ray_cells, seeds[self.ray_owner] + self.ray_len)
-        for (c, _, k), _ in rays:
-            dist[c] = np.minimum(dist[c], SQRT2 * k)
+        dist = self.subgoals.seeded_field(fg)
         d2 = dist[: self.N].reshape(self.Hp, self.Wp)
-        tmp = np.empty_like(d2)
-        # Only the goal's component can be reached. Clearing the rest after each
-        # axis also keeps values that the row scan left on blocked cells out of
-        # the column scan.
-        outside = self.labels != self.labels[goal[0] + 1, goal[1] + 1]
-        for axis in (1, 0):
-            _scan(d2, *self.offsets[axis], axis, tmp)
-            np.copyto(d2, np.inf, where=outside)
-        np.copyto(d2, np.inf, where=d2 > self.big / 2)
+        # Only the goal's component can be reached.
+        self.scan.spread(d2, self.labels != self.labels[goal[0] + 1, goal[1] + 1])
         if not self._certified(dist):
             return self.dijkstra_field(fg)
         return d2
 
-    def _seed_distances(self, fg: int, rays: list) -> np.ndarray:
-        """Exact distance (cells) from the goal to every subgoal; ``rays`` are the
-        goal's diagonal rays with their straight directions."""
-        n = self.sub.size
-        if n == 0:
-            return np.zeros(0)
-        if self.sgmask[fg]:
-            return dijkstra(self.sub_graph, indices=int(self.sub_id[fg]))
-        _, dst, wts = self._straight_edges(np.array([fg]))
-        for (c, o, k), straights in rays:
-            _, more_dst, more_wts = self._ray_edges(c, o, k, straights)
-            dst += more_dst
-            wts += more_wts
-        dst_a, w_a = np.concatenate(dst), np.concatenate(wts)
-        # The goal is node n with out-edges only (distances from it are all we need).
-        g = self.sub_graph
-        indptr = np.concatenate([g.indptr, [g.indptr[-1] + dst_a.size]])
-        aug = csr_array(
-            (np.concatenate([g.data, w_a]), np.concatenate([g.indices, dst_a]), indptr),
-            shape=(n + 1, n + 1),
-        )
-        return dijkstra(aug, indices=n)[:n]
-
     def _certified(self, dist: np.ndarray) -> bool:
         """Whether ``|d(a) − d(b)| ≤ step + tol`` for every allowed move."""
-        tol = self.tol
+        tol = self.scan.tol
         n = self.N
         buf = np.empty(n)
         with np.errstate(invalid="ignore"):  # inf - inf between unreachable cells
@@ -481,6 +556,18 @@ class _GridIndex:
                 if bad.any():
                     return False
         return True
+
+    def full_graph(self) -> tuple[csr_array, np.ndarray, np.ndarray]:
+        """The whole 8-connected graph over free cells: (CSR of move lengths in cells,
+        flat padded index of each node, node of each flat index or -1)."""
+        full = self._full_graph()
+        return full.graph, full.nodes, full.node_of
+
+    def _full_graph(self) -> _FullGraph:
+        with self._lock:
+            if self._full is None:
+                self._full = _FullGraph(self)
+            return self._full
 
     def dijkstra_field(
         self, fg: int, weights: np.ndarray | None = None, limit: float = math.inf
@@ -502,14 +589,7 @@ class _GridIndex:
         with self._lock:
             if key in self._weights:
                 return self._weights[key]
-        _, nodes, _ = self.full_graph()
-        p = np.zeros(self.fp.size)
-        p[: self.N] = np.pad(clearance.penalty(self.free2[1:-1, 1:-1], cell_size), 1).ravel()
-        here = 1.0 + 0.5 * p[nodes]
-        cost = np.empty(self._edge_ok.shape)
-        for k, (step, ln) in enumerate(self._moves()):
-            np.multiply(here + 0.5 * p[nodes + step], ln, out=cost[:, k])
-        weights = cost[self._edge_ok]
+        weights = self._full_graph().clearance_weights(clearance, cell_size)
         with self._lock:
             self._weights[key] = weights
             while len(self._weights) > 2:

@@ -216,88 +216,109 @@ class Coordinator:
         self.events.append({"time": time, "kind": kind, **fields})
 
     def _apply(self, ev: Event) -> None:
-        t = self.time
-        kind = ev.kind
-        if kind is EventKind.START:
+        """Apply ``ev`` to the states, the coverage record and the map."""
+        if ev.kind is EventKind.START:
             if self.started:
                 raise ValueError("START was already handled")
             self.started = True
-            self._log(t, "start")
+            self._log(self.time, "start")
             return
         r = self._robot(ev)
-        if kind is EventKind.ENTERED:
-            if self._states[r] is not RobotState.FREE:
-                raise ValueError(
-                    f"robot {r} is {self._states[r]}; only a free robot can enter a region"
-                )
-            n = None if ev.region is None else int(ev.region)
-            if n is None or n != self._choices[r]:
-                self._log(t, "entry_ignored", robot=r, region=n, note="not the robot's decision")
-                return
-            other = self.covering(n)
-            if other is not None or self.map.p[n] <= 0.0:
-                why = f"robot {other} is covering it" if other is not None else "already covered"
-                self._log(t, "entry_refused", robot=r, region=n, note=why)
-                self._choices[r] = -1
-                self._cleared.add(r)
-                return
-            self._states[r] = RobotState.BUSY
-            rec = {"order": len(self.coverage), "region": n, "robot": r, "start": t, "end": None}
-            self.coverage.append(rec)
-            self._open_cover[r] = rec
-            self._log(t, "entered", robot=r, region=n)
-        elif kind is EventKind.COVERED:
-            if self._states[r] is not RobotState.BUSY:
-                raise ValueError(
-                    f"robot {r} is {self._states[r]}; only a busy robot can finish covering"
-                )
-            n = int(self._choices[r])
-            if ev.region is not None and ev.region != n:
-                raise ValueError(f"robot {r} is covering region {n}, not {ev.region}")
-            rec = self._open_cover.pop(r)
-            rec["end"] = t
-            self._states[r] = RobotState.FREE
+        handlers = {
+            EventKind.ENTERED: self._entered,
+            EventKind.COVERED: self._covered,
+            EventKind.TARGET_FOUND: self._target_found,
+            EventKind.PATH_BLOCKED: self._path_blocked,
+            EventKind.ROBOT_FAILED: self._robot_failed,
+        }
+        handler = handlers.get(ev.kind)
+        if handler is None:  # pragma: no cover - StrEnum is closed
+            raise ValueError(f"unknown event kind {ev.kind!r}")
+        handler(r, ev)
+
+    def _entered(self, r: int, ev: Event) -> None:
+        """Robot ``r`` reached its decision: it starts covering, unless it is taken."""
+        t = self.time
+        if self._states[r] is not RobotState.FREE:
+            raise ValueError(
+                f"robot {r} is {self._states[r]}; only a free robot can enter a region"
+            )
+        n = None if ev.region is None else int(ev.region)
+        if n is None or n != self._choices[r]:
+            self._log(t, "entry_ignored", robot=r, region=n, note="not the robot's decision")
+            return
+        other = self.covering(n)
+        if other is not None or self.map.p[n] <= 0.0:
+            why = f"robot {other} is covering it" if other is not None else "already covered"
+            self._log(t, "entry_refused", robot=r, region=n, note=why)
             self._choices[r] = -1
             self._cleared.add(r)
-            self._log(t, "covered", robot=r, region=n)
-            remain = self.targets_found < self.n_targets
-            if self.map.mark_covered(n, targets_remain=remain):
-                self._log(t, "map_reset")
-        elif kind is EventKind.TARGET_FOUND:
-            k = ev.target
-            if k is None or not 0 <= k < self.n_targets:
-                raise ValueError(
-                    f"target_found needs a target index in [0, {self.n_targets}), got {k}"
-                )
-            k = int(k)
-            region = None if ev.region is None else int(ev.region)
-            if k in self._found:
-                self._log(t, "target_seen_again", robot=r, target=k)
-                return
-            self._found[k] = {"target": k, "robot": r, "region": region, "time": t}
-            self._log(t, "target_found", robot=r, target=k, region=region)
-            if self.targets_found == self.n_targets:
-                self.outcome = Outcome.FOUND_ALL
-                self.search_time = t
-                self.end_time = t
-                for rec in self._open_cover.values():
-                    rec["interrupted"] = True
-        elif kind is EventKind.PATH_BLOCKED:
-            self._log(t, "path_blocked", robot=r, region=self.decision(r))
-        elif kind is EventKind.ROBOT_FAILED:
-            if self._states[r] is RobotState.BUSY:
-                rec = self._open_cover.pop(r)
-                rec["end"] = t
-                rec["aborted"] = True  # the region was not covered: its p stays
-            self._states[r] = RobotState.FAILED
-            self._log(t, "robot_failed", robot=r, region=self.decision(r))
-            self._choices[r] = -1
-            if all(s is RobotState.FAILED for s in self._states):
-                self.outcome = Outcome.ALL_FAILED
-                self.end_time = t
-                self._log(t, str(self.outcome))
-        else:  # pragma: no cover - StrEnum is closed
-            raise ValueError(f"unknown event kind {kind!r}")
+            return
+        self._states[r] = RobotState.BUSY
+        rec = {"order": len(self.coverage), "region": n, "robot": r, "start": t, "end": None}
+        self.coverage.append(rec)
+        self._open_cover[r] = rec
+        self._log(t, "entered", robot=r, region=n)
+
+    def _covered(self, r: int, ev: Event) -> None:
+        """Robot ``r`` finished covering: it is free again and the map is updated (3.3)."""
+        t = self.time
+        if self._states[r] is not RobotState.BUSY:
+            raise ValueError(
+                f"robot {r} is {self._states[r]}; only a busy robot can finish covering"
+            )
+        n = int(self._choices[r])
+        if ev.region is not None and ev.region != n:
+            raise ValueError(f"robot {r} is covering region {n}, not {ev.region}")
+        rec = self._open_cover.pop(r)
+        rec["end"] = t
+        self._states[r] = RobotState.FREE
+        self._choices[r] = -1
+        self._cleared.add(r)
+        self._log(t, "covered", robot=r, region=n)
+        remain = self.targets_found < self.n_targets
+        if self.map.mark_covered(n, targets_remain=remain):
+            self._log(t, "map_reset")
+
+    def _target_found(self, r: int, ev: Event) -> None:
+        """Robot ``r`` found a target; the last one ends the search."""
+        t = self.time
+        k = ev.target
+        if k is None or not 0 <= k < self.n_targets:
+            raise ValueError(f"target_found needs a target index in [0, {self.n_targets}), got {k}")
+        k = int(k)
+        region = None if ev.region is None else int(ev.region)
+        if k in self._found:
+            self._log(t, "target_seen_again", robot=r, target=k)
+            return
+        self._found[k] = {"target": k, "robot": r, "region": region, "time": t}
+        self._log(t, "target_found", robot=r, target=k, region=region)
+        if self.targets_found == self.n_targets:
+            self.outcome = Outcome.FOUND_ALL
+            self.search_time = t
+            self.end_time = t
+            for rec in self._open_cover.values():
+                rec["interrupted"] = True
+
+    def _path_blocked(self, r: int, ev: Event) -> None:
+        """Robot ``r`` met an unknown obstacle: logged; its decision stands."""
+        self._log(self.time, "path_blocked", robot=r, region=self.decision(r))
+
+    def _robot_failed(self, r: int, ev: Event) -> None:
+        """Robot ``r`` failed: its coverage in progress is aborted (the region's p
+        stays); the search ends when every robot has failed."""
+        t = self.time
+        if self._states[r] is RobotState.BUSY:
+            rec = self._open_cover.pop(r)
+            rec["end"] = t
+            rec["aborted"] = True  # the region was not covered: its p stays
+        self._states[r] = RobotState.FAILED
+        self._log(t, "robot_failed", robot=r, region=self.decision(r))
+        self._choices[r] = -1
+        if all(s is RobotState.FAILED for s in self._states):
+            self.outcome = Outcome.ALL_FAILED
+            self.end_time = t
+            self._log(t, str(self.outcome))
 
     def _decide(self, travel: TravelSource | None) -> None:
         free = [r for r in range(self.n_robots) if self._states[r] is RobotState.FREE]

@@ -621,6 +621,74 @@ def _polyline_samples(
     return np.array(out)
 
 
+@dataclass(frozen=True, eq=False)
+class _SyntheticRegion:
+    """One region of a synthetic office (m, s)."""
+
+    kind: str  # "corridor" or "room"
+    box: tuple[float, float, float, float]  # x0, y0, x1, y1
+    entry: np.ndarray  # (2,)
+    exit: np.ndarray  # (2,)
+    path: np.ndarray  # (K, 3) coverage samples (t, x, y)
+    floor: np.ndarray  # (M, 2) target positions
+
+
+def _floor_grid(box: tuple[float, float, float, float], spacing: float) -> np.ndarray:
+    """(M, 2) points ``spacing`` m apart inside ``box``, ``TARGET_CLEARANCE_M`` off its sides."""
+    x0, y0, x1, y1 = box
+    clear = TARGET_CLEARANCE_M
+    xs = np.arange(x0 + clear, x1 - clear + 1e-9, spacing)
+    ys = np.arange(y0 + clear, y1 - clear + 1e-9, spacing)
+    gx, gy = np.meshgrid(xs, ys)
+    return np.column_stack([gx.ravel(), gy.ravel()])
+
+
+def _synthetic_region(
+    kind: str,
+    box: tuple[float, float, float, float],
+    route: list[np.ndarray],
+    *,
+    speed: float,
+    turn_rate: float,
+    grid: float,
+) -> _SyntheticRegion:
+    """The region ``box`` entered at ``route[0]``, covered along ``route`` and left
+    at ``route[-1]`` (speed m/s, turn rate rad/s, target grid spacing m)."""
+    return _SyntheticRegion(
+        kind=kind,
+        box=box,
+        entry=route[0],
+        exit=route[-1],
+        path=_polyline_samples(np.array(route), speed, turn_rate),
+        floor=_floor_grid(box, grid),
+    )
+
+
+def _lawnmower(
+    door: np.ndarray, x0: float, x1: float, near: float, far: float, sweep: float
+) -> list[np.ndarray]:
+    """From ``door`` and back, lanes along y ``sweep`` m apart over ``x0..x1`` from
+    the ``near`` (door) side to the ``far`` side of a room."""
+    side = 1.0 if far > near else -1.0
+    lanes = np.arange(x0 + sweep / 2, x1 - sweep / 2 + 1e-9, sweep)
+    pts = [door]
+    for i, x in enumerate(lanes):
+        ys = (near + side * sweep / 2, far - side * sweep / 2)
+        if i % 2:
+            ys = ys[::-1]
+        pts += [np.array([x, ys[0]]), np.array([x, ys[1]])]
+    pts.append(door)
+    return pts
+
+
+def _synthetic_prior(rng: np.random.Generator, kinds: list[str]) -> np.ndarray:
+    """Log-normal room weights, corridor segments a third of the median room; normalised."""
+    w = np.array([rng.lognormal(0.0, 0.8) if k == "room" else 0.0 for k in kinds])
+    rooms = np.array([k == "room" for k in kinds])
+    w[~rooms] = np.median(w[rooms]) / 3 if rooms.any() else 1.0
+    return w / w.sum()
+
+
 def synthetic_office(
     n_regions: int = 25,
     *,
@@ -646,68 +714,42 @@ def synthetic_office(
     n_corr = max(1, round(n_regions / 5))
     n_rooms = n_regions - n_corr
     width, half = 4.0, 1.0
-    cols = max(1, math.ceil(n_rooms / 2))
-    length = cols * width
-    boxes, entries, exits, kinds, paths, floor = [], [], [], [], [], []
-    clear = TARGET_CLEARANCE_M
-
-    def grid_points(x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
-        xs = np.arange(x0 + clear, x1 - clear + 1e-9, grid)
-        ys = np.arange(y0 + clear, y1 - clear + 1e-9, grid)
-        gx, gy = np.meshgrid(xs, ys)
-        return np.column_stack([gx.ravel(), gy.ravel()])
-
+    length = max(1, math.ceil(n_rooms / 2)) * width
+    pace = {"speed": speed, "turn_rate": turn_rate, "grid": grid}
+    regions = []
     for s in range(n_corr):
         x0, x1 = s * length / n_corr, (s + 1) * length / n_corr
-        a, b = np.array([x0 + 0.5, 0.0]), np.array([x1 - 0.5, 0.0])
-        boxes.append((x0, -half, x1, half))
-        entries.append(a)
-        exits.append(b)
-        kinds.append("corridor")
-        paths.append(_polyline_samples(np.array([a, b]), speed, turn_rate))
-        floor.append(grid_points(x0, -half, x1, half))
+        route = [np.array([x0 + 0.5, 0.0]), np.array([x1 - 0.5, 0.0])]
+        regions.append(_synthetic_region("corridor", (x0, -half, x1, half), route, **pace))
     for r in range(n_rooms):
         c, side = r // 2, (1.0 if r % 2 == 0 else -1.0)
         depth = float(rng.uniform(3.0, 6.0))
         x0, x1 = c * width, (c + 1) * width
         near, far = side * half, side * (half + depth)
         door = np.array([(x0 + x1) / 2, near])
-        lanes = np.arange(x0 + sweep / 2, x1 - sweep / 2 + 1e-9, sweep)
-        pts = [door]
-        for i, x in enumerate(lanes):
-            ys = (near + side * sweep / 2, far - side * sweep / 2)
-            if i % 2:
-                ys = ys[::-1]
-            pts += [np.array([x, ys[0]]), np.array([x, ys[1]])]
-        pts.append(door)
-        boxes.append((x0, min(near, far), x1, max(near, far)))
-        entries.append(door)
-        exits.append(door)
-        kinds.append("room")
-        paths.append(_polyline_samples(np.array(pts), speed, turn_rate))
-        floor.append(grid_points(x0, min(near, far), x1, max(near, far)))
-    w = np.array([rng.lognormal(0.0, 0.8) if k == "room" else 0.0 for k in kinds])
-    rooms = np.array([k == "room" for k in kinds])
-    w[~rooms] = np.median(w[rooms]) / 3 if rooms.any() else 1.0
-    prior = w / w.sum()
+        box = (x0, min(near, far), x1, max(near, far))
+        route = _lawnmower(door, x0, x1, near, far, sweep)
+        regions.append(_synthetic_region("room", box, route, **pace))
+    kinds = [g.kind for g in regions]
+    prior = _synthetic_prior(rng, kinds)
     spawns = np.array([[0.5, 0.6 * (0.5 - (i % 2))] for i in range(n_robots)])
-    cover = np.array([p[-1, 0] for p in paths])
+    paths = tuple(g.path for g in regions)
     model = TimeModel.from_points(
         spawns=spawns,
-        entries=np.array(entries),
-        exits=np.array(exits),
-        cover=cover,
+        entries=np.array([g.entry for g in regions]),
+        exits=np.array([g.exit for g in regions]),
+        cover=np.array([p[-1, 0] for p in paths]),
         speed=speed,
         metric="manhattan",
-        detection_samples=tuple(paths),
+        detection_samples=paths,
     )
     return SyntheticOffice(
         model=model,
         prior=prior,
-        floor_points=tuple(floor),
-        boxes=np.array(boxes),
-        entries=np.array(entries),
-        exits=np.array(exits),
+        floor_points=tuple(g.floor for g in regions),
+        boxes=np.array([g.box for g in regions]),
+        entries=np.array([g.entry for g in regions]),
+        exits=np.array([g.exit for g in regions]),
         spawns=spawns,
         kinds=tuple(kinds),
     )

@@ -276,9 +276,23 @@ def _priors(rng: np.random.Generator, layout: _Layout) -> dict[str, float]:
 def build_office(plan: OfficePlan) -> mujoco.MjSpec:
     """The world spec of ``plan`` (deterministic in ``plan.seed``)."""
     layout = _layout(plan)
+    spec = _empty_world(plan.name)
+    segments = _wall_segments(layout)
+    _add_floor_and_light(spec, segments)
+    _add_walls(spec, segments)
+    _add_furniture(spec, layout)
+    _add_semantics(spec, layout)
     prior_rng = np.random.default_rng([plan.seed, 1])
+    for rid, value in _priors(prior_rng, layout).items():
+        spec.add_numeric(name=f"prior/{rid}", data=[value])
+    spec.add_text(name="mjsearch/info", data=json.dumps(_info(plan, layout), sort_keys=True))
+    return spec
+
+
+def _empty_world(name: str) -> mujoco.MjSpec:
+    """A spec with the world's options, lighting defaults, classes and materials."""
     spec = mujoco.MjSpec()
-    spec.modelname = plan.name
+    spec.modelname = name
     spec.option.timestep = TIMESTEP_S
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
@@ -289,14 +303,16 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
     spec.add_material(name="floor", rgba=list(FLOOR_RGBA))
     spec.add_material(name="desk", rgba=list(DESK_RGBA))
     spec.add_material(name="cabinet", rgba=list(CABINET_RGBA))
+    return spec
 
-    world = spec.worldbody
-    segments = _wall_segments(layout)
+
+def _add_floor_and_light(spec: mujoco.MjSpec, segments: list) -> None:
+    """A floor plane 1 m beyond the walls on every side and a light above its centre."""
     xs = [v for o, c, a, b, *_ in segments for v in ((c,) if o == "v" else (a, b))]
     ys = [v for o, c, a, b, *_ in segments for v in ((c,) if o == "h" else (a, b))]
     cx, cy = _r((min(xs) + max(xs)) / 2), _r((min(ys) + max(ys)) / 2)
     hx, hy = _r((max(xs) - min(xs)) / 2 + 1.0), _r((max(ys) - min(ys)) / 2 + 1.0)
-    world.add_geom(
+    spec.worldbody.add_geom(
         name="floor",
         type=mujoco.mjtGeom.mjGEOM_PLANE,
         pos=[cx, cy, 0],
@@ -304,7 +320,7 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
         material="floor",
         default=spec.find_default("floor"),
     )
-    world.add_light(
+    spec.worldbody.add_light(
         name="ceiling",
         type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
         pos=[cx, cy, 6.0],
@@ -313,6 +329,10 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
         specular=[0.1, 0.1, 0.1],
         castshadow=False,
     )
+
+
+def _add_walls(spec: mujoco.MjSpec, segments: list) -> None:
+    """One box per wall segment (``_wall_segments``), ends at corners grown to close them."""
     half_t = WALL_THICKNESS_M / 2
     wall_class = spec.find_default("wall")
     for k, (o, c, lo, hi, grow_lo, grow_hi) in enumerate(segments):
@@ -322,16 +342,20 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
         size = [half_len, half_t, WALL_HEIGHT_M / 2]
         if o == "v":
             size[:2] = size[1::-1]
-        world.add_geom(
+        spec.worldbody.add_geom(
             wall_class,
             name=f"wall/{k:03d}",
             type=mujoco.mjtGeom.mjGEOM_BOX,
             pos=[round(p, 3) for p in pos],
             size=[round(v, 3) for v in size],
         )
+
+
+def _add_furniture(spec: mujoco.MjSpec, layout: _Layout) -> None:
+    """The desks and cabinets of ``layout`` as boxes standing on the floor."""
     furniture_class = spec.find_default("furniture")
     for name, fx, fy, fhx, fhy, fhz in layout.furniture:
-        world.add_geom(
+        spec.worldbody.add_geom(
             name=f"furniture/{name}",
             type=mujoco.mjtGeom.mjGEOM_BOX,
             pos=[fx, fy, fhz],
@@ -339,6 +363,11 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
             default=furniture_class,
             material="desk" if name.startswith("desk") else "cabinet",
         )
+
+
+def _add_semantics(spec: mujoco.MjSpec, layout: _Layout) -> None:
+    """Region sites (rooms, then corridors, one box each) and spawn sites."""
+    world = spec.worldbody
     semantic = spec.find_default("semantic")
     for rid, rect, _, _ in layout.rooms:
         _region_site(world, semantic, f"region/{rid}", rect)
@@ -355,9 +384,11 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
             rgba=[0.2, 0.2, 0.9, 0.5],
             default=semantic,
         )
-    for rid, value in _priors(prior_rng, layout).items():
-        spec.add_numeric(name=f"prior/{rid}", data=[value])
-    info = {
+
+
+def _info(plan: OfficePlan, layout: _Layout) -> dict:
+    """The generator's record of how the world was made (the ``mjsearch/info`` text)."""
+    return {
         "generator": "mjsearch.world.office",
         "version": GENERATOR_VERSION,
         "seed": plan.seed,
@@ -365,8 +396,6 @@ def build_office(plan: OfficePlan) -> mujoco.MjSpec:
         "prior": "room kind factor x area x lognormal(0, 0.3); corridors 0.15 x area; normalised",
         "kinds": {rid: kind for rid, _, kind, _ in layout.rooms},
     }
-    spec.add_text(name="mjsearch/info", data=json.dumps(info, sort_keys=True))
-    return spec
 
 
 def _region_site(world, semantic, name: str, rect: _Rect) -> None:

@@ -27,9 +27,8 @@ from mjsearch.world.rasterize import footprint_bounds, geom_footprint, grid_from
 
 PRIOR_TOLERANCE = 1e-6
 DEFAULT_RESOLUTION_M = 0.05
-# Circumscribed radius of the P3DX footprint (models/p3dx/README.md), m. The
-# world layer sits below robot/, so the run passes its robot's radius in.
-DEFAULT_ROBOT_RADIUS_M = 0.30
+# The world layer sits below robot/: callers pass the robot's radius in
+# (``mjsearch.robot.model.ROBOT_RADIUS_M`` for the P3-DX), so it has one source.
 SEMANTIC_SITE_GROUP = 5
 
 _O = mujoco.mjtObj
@@ -129,7 +128,8 @@ class World:
     def grid(
         self,
         resolution: float = DEFAULT_RESOLUTION_M,
-        robot_radius: float = DEFAULT_ROBOT_RADIUS_M,
+        *,
+        robot_radius: float,
         include_unknown: bool = False,
     ) -> GridMap:
         """The occupancy grid of the world's obstacles, inflated by ``robot_radius``.
@@ -216,7 +216,7 @@ class World:
         """``(J, rows, cols)`` bool: cells whose centre lies in each region."""
         return np.stack([grid.box_mask(r.boxes) for r in self.regions])
 
-    def validate(self, n_robots: int = 1, robot_radius: float = DEFAULT_ROBOT_RADIUS_M) -> None:
+    def validate(self, n_robots: int = 1, *, robot_radius: float) -> None:
         """Check the rules that depend on the team: spawns and reachability.
 
         The free space the team can reach is the union of the components of its

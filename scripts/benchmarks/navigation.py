@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from benchmarks import row
+from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.robot.navigator import Arrived, Navigator, link
 from mjsearch.robot.sensors import RangeSensors
 from mjsearch.world.attach import attach_robot
@@ -95,7 +96,7 @@ def _sensors(quick: bool) -> list[dict]:
 
 def _leg(model, data, world, quick: bool):
     """Drive the leg with a navigator at 20 Hz; (sim s, wall s, tick µs list, steps)."""
-    nav = Navigator(model, data, "robot_0/", world.grid())
+    nav = Navigator(model, data, "robot_0/", world.grid(robot_radius=ROBOT_RADIUS_M))
     nav.go_to(*LEG_GOAL)
     nsub = model.opt.timestep
     ticks, steps = [], 0
@@ -159,7 +160,8 @@ def _team(quick: bool) -> list[dict]:
     model = spec.compile()
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    navs = [Navigator(model, data, f"robot_{k}/", world.grid()) for k in range(2)]
+    grid = world.grid(robot_radius=ROBOT_RADIUS_M)
+    navs = [Navigator(model, data, f"robot_{k}/", grid) for k in range(2)]
     link(navs)
     navs[0].go_to(*ends[1])
     navs[1].go_to(*ends[0])

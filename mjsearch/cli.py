@@ -353,7 +353,7 @@ def _experiment_report(args: argparse.Namespace) -> int:
 
 
 def _video(args: argparse.Namespace) -> int:
-    from mjsearch.record.mcap_recorder import METADATA_NAME
+    from mjsearch.record.plain_data import METADATA_NAME
     from mjsearch.record.readback import read_metadata
     from mjsearch.record.video import render_video
 
@@ -368,7 +368,9 @@ def _video(args: argparse.Namespace) -> int:
     if args.output.suffix.lower() != ".mp4":
         raise UserError(f"output {args.output} must end in .mp4")
     try:
-        path = render_video(args.mcap, args.output, speed=args.speed)
+        path = render_video(
+            args.mcap, args.output, speed=args.speed, robot_radius_m=_robot_radius()
+        )
     except (ValueError, KeyError, OSError) as exc:
         raise UserError(f"{args.mcap}: cannot render a video from it ({exc})") from None
     print(f"wrote {path}")

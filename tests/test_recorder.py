@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from mcap.reader import NonSeekingReader, make_reader
+from recording_fixture import demo_run
 
 from mjsearch.record import LAYOUT_PATH, readback
 from mjsearch.record.mcap_recorder import (
@@ -27,7 +28,6 @@ from mjsearch.record.mcap_recorder import (
     CameraSpec,
     Recorder,
     RecorderClosed,
-    demo_run,
 )
 
 N = 2

@@ -1,17 +1,26 @@
-"""The run video: H.264/yuv420p MP4, sim time / speed-up long, same frames live and from MCAP."""
+"""The run video: H.264/yuv420p MP4, sim time / speed-up long, same frames live and from MCAP.
+
+The synthetic run (``demo_run``) is drawn live by a ``VideoFeed`` (the recorder's
+listener) and again from its MCAP by ``render_video``.
+"""
 
 from __future__ import annotations
 
 import re
-import subprocess
 from pathlib import Path
 
 import imageio_ffmpeg
 import numpy as np
 import pytest
+from recording_fixture import demo_run, probe, video_frames
 
-from mjsearch.record.mcap_recorder import demo_run
-from mjsearch.record.video import VideoConfig, VideoWriter, probability_rgb, render_video
+from mjsearch.record.video import (
+    VideoConfig,
+    VideoFeed,
+    VideoWriter,
+    probability_rgb,
+    render_video,
+)
 
 SECONDS = 30.0
 
@@ -19,32 +28,16 @@ SECONDS = 30.0
 @pytest.fixture(scope="module")
 def videos(tmp_path_factory) -> dict[str, Path]:
     d = tmp_path_factory.mktemp("video")
-    live = VideoWriter(d / "live.mp4", n_robots=2, camera_size=(320, 240))
-    mcap = demo_run(d / "run.mcap", seconds=SECONDS, video=live, chunk_size=64 * 1024)
+    live = VideoFeed(d / "live.mp4", robot_radius_m=0.3)
+    mcap = demo_run(d / "run.mcap", seconds=SECONDS, listener=live, chunk_size=64 * 1024)
     assert live.frames_written == int(SECONDS / VideoConfig().frame_dt) + 1
-    replay = render_video(mcap, d / "replay.mp4", speed=10)
+    replay = render_video(mcap, d / "replay.mp4", speed=10, robot_radius_m=0.3)
     return {"live": d / "live.mp4", "replay": replay, "mcap": mcap, "dir": d}
-
-
-def _probe(path: Path) -> str:
-    exe = imageio_ffmpeg.get_ffmpeg_exe()
-    return subprocess.run(
-        [exe, "-hide_banner", "-i", str(path)], capture_output=True, text=True
-    ).stderr
-
-
-def _frames(path: Path) -> list[np.ndarray]:
-    """Every frame of ``path`` as (H, W, 3) uint8 RGB, decoded by the bundled ffmpeg."""
-    w, h = map(int, re.search(r", (\d+)x(\d+)", _probe(path)).groups())
-    exe = imageio_ffmpeg.get_ffmpeg_exe()
-    cmd = [exe, "-v", "error", "-i", str(path), "-f", "rawvideo", "-pix_fmt", "rgb24", "-"]
-    raw = subprocess.run(cmd, capture_output=True, check=True).stdout
-    return list(np.frombuffer(raw, np.uint8).reshape(-1, h, w, 3))
 
 
 @pytest.mark.parametrize("which", ["live", "replay"])
 def test_h264_yuv420p_and_duration(videos, which):
-    info = _probe(videos[which])
+    info = probe(videos[which])
     stream = re.search(r"Stream .*Video: (\w+).*?, (yuv\w+)[(,].*?, (\d+)x(\d+)", info)
     assert stream, info
     codec, pix, w, h = stream.group(1), stream.group(2), int(stream.group(3)), int(stream.group(4))
@@ -56,17 +49,17 @@ def test_h264_yuv420p_and_duration(videos, which):
 
 @pytest.mark.parametrize("which", ["live", "replay"])
 def test_first_frame_is_not_blank(videos, which):
-    first = _frames(videos[which])[0]
+    first = video_frames(videos[which])[0]
     assert first.std() > 20
     colors = np.unique(first.reshape(-1, 3) // 16, axis=0)
     assert len(colors) > 30
 
 
-def test_replay_from_mcap_matches_the_live_video(videos):
-    live, replay = _frames(videos["live"]), _frames(videos["replay"])
+def test_replay_from_mcap_is_the_live_video_frame_for_frame(videos):
+    live, replay = video_frames(videos["live"]), video_frames(videos["replay"])
     assert len(live) == len(replay)
-    worst = max(int(np.abs(a.astype(int) - b).max()) for a, b in zip(live, replay, strict=True))
-    assert worst <= 2
+    for j, (a, b) in enumerate(zip(live, replay, strict=True)):
+        assert np.array_equal(a, b), f"frame {j} differs"
 
 
 def test_speed_sets_the_duration(videos):
@@ -85,7 +78,7 @@ def test_renders_from_a_truncated_run(videos, tmp_path):
 
 
 def test_frames_change_over_the_run(videos):
-    frames = _frames(videos["live"])
+    frames = video_frames(videos["live"])
     first, last = frames[0].astype(int), frames[-1].astype(int)
     assert np.abs(first - last).mean() > 1.0  # robots moved, regions searched
 

@@ -1,8 +1,9 @@
 """Recording a run: MCAP for Foxglove (design/RECORDING.md) and the run video.
 
 - :class:`Recorder` writes the MCAP, fed plain data at sim time by the episode.
-- :class:`VideoWriter` writes the sped-up MP4 live (pass it to the recorder);
-  :func:`render_video` renders the same video from a recorded MCAP.
+- :class:`VideoFeed` draws the sped-up MP4 from the recorded messages: live, as
+  the recorder's ``listener``, or from an MCAP with :func:`render_video`; the
+  two give the same frames. :class:`VideoWriter` is its frame clock and encoder.
 - :mod:`mjsearch.record.readback` reads a run back and recovers truncated files.
 - ``foxglove_layout.json`` (:data:`LAYOUT_PATH`) is the Foxglove layout for these topics.
 """
@@ -19,7 +20,7 @@ from mjsearch.record.mcap_recorder import (
     close_on_signals,
 )
 from mjsearch.record.readback import read_attachments, read_metadata, read_topics, recover
-from mjsearch.record.video import VideoConfig, VideoWriter, render_video
+from mjsearch.record.video import VideoConfig, VideoFeed, VideoWriter, render_video
 
 LAYOUT_PATH = Path(__file__).with_name("foxglove_layout.json")
 """The Foxglove layout for a run's topics (import it in Foxglove: Layouts → Import)."""
@@ -33,6 +34,7 @@ __all__ = [
     "RecorderClosed",
     "TargetMark",
     "VideoConfig",
+    "VideoFeed",
     "VideoWriter",
     "close_on_signals",
     "read_attachments",

@@ -254,7 +254,9 @@ class MessageDecoder:
         self._proto: dict[bytes, ProtobufDecoder] = {}
         self._schemas: dict[str, bytes] = {}
 
-    def add_schema(self, schema: Schema | None) -> None:
+    def add_schema(self, schema: Any) -> None:
+        """Learn a schema (an MCAP ``Schema`` record or a ``foxglove.Schema``: ``name``,
+        ``encoding``, ``data``); None and non-protobuf schemas are ignored."""
         if schema is not None and schema.encoding == "protobuf":
             self._schemas[schema.name] = schema.data
 
@@ -340,6 +342,26 @@ def iter_messages(
             found.append(_recorded(schemas.get(ch.schema_id), ch, rec))
     found.sort(key=lambda m: m.log_time)  # stable: ties keep file order
     yield from found
+
+
+def iter_written(
+    path: str | Path, decoder: MessageDecoder | None = None
+) -> Iterator[RecordedMessage]:
+    """The messages of ``path`` in the order they were written (file order), read linearly:
+    a whole file, or a truncated one up to its last intact record. ``decoder``, if
+    given, learns each schema as it comes (before its channel's messages)."""
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    for rec in _linear_records(Path(path)):
+        if isinstance(rec, Schema):
+            schemas[rec.id] = rec
+            if decoder is not None:
+                decoder.add_schema(rec)
+        elif isinstance(rec, Channel):
+            channels[rec.id] = rec
+        elif isinstance(rec, Message) and rec.channel_id in channels:
+            ch = channels[rec.channel_id]
+            yield _recorded(schemas.get(ch.schema_id), ch, rec)
 
 
 def _recorded(schema: Schema | None, channel: Channel, m: Message) -> RecordedMessage:

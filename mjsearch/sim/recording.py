@@ -5,8 +5,9 @@ episode's state after each control tick and logs what changed, each topic at
 its own rate: ``/tf`` every tick, scans when the laser fired, paths when
 replanned, map, targets, decisions and state at the coordinator's events. The
 recorder is the episode's sensing's (``sim/sensing.py``), which logs the camera
-frames itself, at the time they were taken. The video is fed through the recorder, so that
-``mjsearch video run.mcap`` renders the very same frames from the file alone.
+frames itself, at the time they were taken. The video is drawn from the recorded
+messages (a ``VideoFeed``, the recorder's listener), so ``mjsearch video run.mcap``
+renders the very same frames from the file alone.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import mujoco
 import numpy as np
 
 from mjsearch.record import CameraSpec, Cuboid, TargetMark, VideoConfig
-from mjsearch.robot.model import BASE_BODY, CAMERA, LASER_SITE
+from mjsearch.robot.model import BASE_BODY, CAMERA, LASER_SITE, ROBOT_RADIUS_M
 from mjsearch.sim.episode import Episode, Snapshot
 from mjsearch.world.attach import robot_prefix
 from mjsearch.world.palette import TARGET_COLORS
@@ -50,13 +51,11 @@ class EpisodeRecording:
             mcap_path = self._scratch = video_path.with_name(f".{video_path.stem}.scratch.mcap")
             self._scratch.unlink(missing_ok=True)
         cam = episode.camera
-        video = (
+        video = (  # a VideoFeed's arguments; the rest it reads from the recording
             {
                 "path": video_path,
-                "n_robots": episode.config.robots,
-                "camera_size": (cam.width, cam.height),
                 "config": VideoConfig(speed=speed),
-                "strategy": episode.config.strategy.name,
+                "robot_radius_m": ROBOT_RADIUS_M,
             }
             if video_path is not None
             else None

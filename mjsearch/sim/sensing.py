@@ -138,15 +138,16 @@ def _closing(what: str) -> Iterator[None]:
 
 
 def open_recorder(recorder: dict[str, Any], video: dict[str, Any] | None):
-    """A ``Recorder`` from its keyword arguments, with a ``VideoWriter`` if ``video``."""
-    from mjsearch.record import Recorder, VideoWriter
+    """A ``Recorder`` from its keyword arguments; with ``video``, a ``VideoFeed`` of those
+    arguments as its listener, drawing the video from what it records."""
+    from mjsearch.record import Recorder, VideoFeed
 
-    writer = VideoWriter(**video) if video is not None else None
+    feed = VideoFeed(**video) if video is not None else None
     try:
-        return Recorder(**recorder, video=writer)
+        return Recorder(**recorder, listener=feed)
     except BaseException:
-        if writer is not None:
-            writer.close()
+        if feed is not None:
+            feed.close()
         raise
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import statistics
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -25,8 +26,11 @@ import imageio_ffmpeg
 import numpy as np
 
 from benchmarks import row
-from mjsearch.record.mcap_recorder import CameraSpec, Recorder, demo_run
+from mjsearch.record.mcap_recorder import CameraSpec, Recorder
 from mjsearch.record.video import VideoWriter, render_video
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
+from recording_fixture import demo_run  # noqa: E402  (the tests' synthetic run)
 
 W, H = 320, 240
 N = 2

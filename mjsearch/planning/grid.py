@@ -20,8 +20,9 @@ when a 4-connected path of free cells joins them (``components``).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -45,10 +46,6 @@ class GridMap:
     resolution: float
     occupied: np.ndarray
     inflation_radius: float = 0.0
-    blocked: np.ndarray = field(init=False, repr=False)
-    clearance: np.ndarray = field(init=False, repr=False)
-    free: np.ndarray = field(init=False, repr=False)
-    """C-space free cells (``~blocked``, read-only), what planners plan on."""
 
     def __post_init__(self) -> None:
         if self.resolution <= 0:
@@ -61,18 +58,30 @@ class GridMap:
         occ = occ.copy()
         occ.setflags(write=False)
         object.__setattr__(self, "occupied", occ)
-        # Distance (m) from each cell centre to the nearest obstacle cell centre;
-        # the map border counts as an obstacle, so nothing plans off the map.
-        padded = np.pad(~occ, 1, constant_values=False)
+
+    # -- derived arrays (computed on first use, read-only) ---------------------
+    @functools.cached_property
+    def clearance(self) -> np.ndarray:
+        """Distance (m) from each cell centre to the nearest obstacle cell centre; the
+        map border counts as an obstacle, so nothing plans off the map."""
+        padded = np.pad(~self.occupied, 1, constant_values=False)
         dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] * self.resolution
         dist.setflags(write=False)
-        object.__setattr__(self, "clearance", dist)
-        blocked = dist <= self.inflation_radius
+        return dist
+
+    @functools.cached_property
+    def blocked(self) -> np.ndarray:
+        """Cells a robot centre may not occupy: within ``inflation_radius`` of an obstacle."""
+        blocked = self.clearance <= self.inflation_radius
         blocked.setflags(write=False)
-        object.__setattr__(self, "blocked", blocked)
-        free = ~blocked
+        return blocked
+
+    @functools.cached_property
+    def free(self) -> np.ndarray:
+        """C-space free cells (``~blocked``, read-only), what planners plan on."""
+        free = ~self.blocked
         free.setflags(write=False)
-        object.__setattr__(self, "free", free)
+        return free
 
     # -- shape ---------------------------------------------------------------
     @property

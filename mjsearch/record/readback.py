@@ -325,21 +325,7 @@ def iter_messages(
                     decoder.add_schema(schema)
                 yield _recorded(schema, channel, m)
         return
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    found: list[RecordedMessage] = []
-    for rec in _linear_records(path):
-        if isinstance(rec, Schema):
-            schemas[rec.id] = rec
-            if decoder is not None:
-                decoder.add_schema(rec)
-        elif isinstance(rec, Channel):
-            channels[rec.id] = rec
-        elif isinstance(rec, Message):
-            ch = channels.get(rec.channel_id)
-            if ch is None or (wanted is not None and ch.topic not in wanted):
-                continue
-            found.append(_recorded(schemas.get(ch.schema_id), ch, rec))
+    found = [m for m in iter_written(path, decoder) if wanted is None or m.topic in wanted]
     found.sort(key=lambda m: m.log_time)  # stable: ties keep file order
     yield from found
 

@@ -41,6 +41,18 @@ def _integer(text: str, minimum: int, wording: str) -> int:
     return value
 
 
+STRATEGIES = ("rs", "pb", "dpe")
+"""``--strategy`` values as the README writes them (any case is accepted)."""
+
+
+def strategy_name(text: str) -> str:
+    """argparse type: a strategy name in any case, returned upper-case (``DPE``)."""
+    if text.lower() not in STRATEGIES:
+        choices = ", ".join(repr(c) for c in STRATEGIES)
+        raise argparse.ArgumentTypeError(f"invalid choice: {text!r} (choose from {choices})")
+    return text.upper()
+
+
 def positive_int(text: str) -> int:
     """argparse type: an integer ≥ 1."""
     return _integer(text, 1, "at least 1")
@@ -182,11 +194,11 @@ def _doctor(args: argparse.Namespace) -> int:
 
 
 def _default_out(config) -> Path:
-    from mjsearch.paths import LOGS_DIR
+    from mjsearch.paths import logs_dir
 
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     world = Path(config.world).stem
-    return LOGS_DIR / f"{stamp}_{world}_{config.strategy.name.lower()}_s{config.seed}"
+    return logs_dir() / f"{stamp}_{world}_{config.strategy.name.lower()}_s{config.seed}"
 
 
 # ``mjsearch run`` option (argparse dest) → RunConfig field; "strategy.x" is nested.
@@ -272,22 +284,39 @@ def _run(args: argparse.Namespace) -> int:
     _warn(load_world(config.world).lookalike_warnings())
     out = args.out or _default_out(config)
     if config.sim == "graph":
-        from mjsearch.sim.runner import run_graph
-
-        result = run_graph(config)
+        result = _run_graph_interruptible(config)
         path = write_result(result, out)
         print(summary_line(result))
         print(f"wrote {path}")
-        return 0
+        return 130 if result["outcome"] == "interrupted" else 0
     from mjsearch.gl import check_gl
     from mjsearch.sim.full_run import run_full
 
     check_gl()
-    result = run_full(config, out, progress=sys.stderr.isatty())
+    result = run_full(config, out, progress=True)
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
     print(f"wrote {out}/ ({files})")
     return 130 if result["outcome"] == "interrupted" else 0
+
+
+def _run_graph_interruptible(config) -> dict:
+    """``run_graph``; Ctrl-C or SIGTERM gives an ``interrupted`` result with its stage."""
+    from mjsearch.signals import StopRequest
+    from mjsearch.sim.result import Startup, interrupted_result
+    from mjsearch.sim.runner import run_graph
+
+    start, startup = time.perf_counter(), Startup()
+    try:
+        with StopRequest(interrupting=True):
+            return run_graph(config, startup)
+    except KeyboardInterrupt:
+        return interrupted_result(
+            config=config,
+            simulator="graph",
+            startup=startup,
+            wall_time_s=time.perf_counter() - start,
+        )
 
 
 def seed_range(text: str) -> tuple[int, ...]:
@@ -313,11 +342,11 @@ def _experiment_list(args: argparse.Namespace) -> int:
 def _experiment_run(args: argparse.Namespace) -> int:
     from mjsearch.experiments.batch import run_batch
     from mjsearch.experiments.spec import load_experiment
-    from mjsearch.paths import LOGS_DIR
+    from mjsearch.paths import logs_dir
 
     experiment = load_experiment(args.experiment)
     sim = args.sim or experiment.sim
-    out = args.out or LOGS_DIR / "experiments" / experiment.name / sim
+    out = args.out or logs_dir() / "experiments" / experiment.name / sim
     worlds = tuple(w for w in args.worlds.split(",") if w) if args.worlds else None
     summary = run_batch(
         experiment,
@@ -377,6 +406,33 @@ def _video(args: argparse.Namespace) -> int:
     return 0
 
 
+def _recover(args: argparse.Namespace) -> int:
+    from mjsearch.record.readback import recover
+
+    if not args.mcap.is_file():
+        raise UserError(f"{args.mcap}: no such file; give the run.mcap of a run")
+    out = args.output or args.mcap.with_name(f"{args.mcap.stem}.recovered.mcap")
+    if out.resolve() == args.mcap.resolve():
+        raise UserError(f"output {out} is the input; write the recovered log to a new file")
+    try:
+        report = recover(args.mcap, out)
+    except (ValueError, OSError) as exc:
+        out.unlink(missing_ok=True)
+        raise UserError(f"{args.mcap}: cannot recover it ({exc})") from None
+    state = "was complete" if report.was_complete else "was truncated"
+    span = (
+        "no messages"
+        if report.sim_span_s is None
+        else f"sim time {report.sim_span_s[0]:.2f}–{report.sim_span_s[1]:.2f} s"
+    )
+    print(
+        f"{args.mcap} {state}; wrote {out}: {report.messages} messages on "
+        f"{report.channels} channels, {span}, {report.metadata} metadata, "
+        f"{report.attachments} attachments"
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from mjsearch.paths import WORLDS_DIR
 
@@ -389,14 +445,21 @@ def build_parser() -> argparse.ArgumentParser:
     info = world_sub.add_parser("info", help="regions, priors, spawns and validation")
     info.add_argument("world", help="MJCF path or bundled world name (office_25)")
     info.add_argument("--json", action="store_true", help="print JSON")
-    info.add_argument("--robots", type=positive_int, default=2, help="team size to validate for")
+    info.add_argument(
+        "--robots", type=positive_int, default=2, help="team size to validate for (default 2)"
+    )
     info.set_defaults(func=_world_info)
     render = world_sub.add_parser("render", help="top-down PNG of regions, walls and spawns")
     render.add_argument("world", help="MJCF path or bundled world name")
     render.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
     render.set_defaults(func=_world_render)
     build = world_sub.add_parser("build", help="regenerate the bundled office worlds")
-    build.add_argument("--out", type=Path, default=WORLDS_DIR, help="folder (default worlds/)")
+    build.add_argument(
+        "--out",
+        type=Path,
+        default=WORLDS_DIR,
+        help="folder (default: the bundled worlds, mjsearch/worlds/)",
+    )
     build.set_defaults(func=_world_build)
     from mjsearch.planning.dpe import COORDINATIONS
     from mjsearch.sim.config import RunConfig
@@ -422,9 +485,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--world", help=f"MJCF path or bundled world name (default {d.world})")
     run.add_argument(
         "--strategy",
-        type=str.upper,
-        choices=["RS", "PB", "DPE"],
-        help=f"region choice: random, highest probability or DPE (default {d.strategy.name})",
+        type=strategy_name,
+        metavar="{rs,pb,dpe}",
+        help="region choice: random, highest probability or DPE, any case "
+        f"(default {d.strategy.name.lower()})",
     )
     run.add_argument("--robots", type=positive_int, help=f"team size (default {d.robots})")
     run.add_argument(
@@ -465,7 +529,11 @@ def build_parser() -> argparse.ArgumentParser:
         type=positive_float,
         help=f"sim-time limit, s (then the run is timed out; default {d.max_time_s:g})",
     )
-    run.add_argument("--out", type=Path, help="output folder (default logs/<time>_<world>_...)")
+    run.add_argument(
+        "--out",
+        type=Path,
+        help="output folder (default ./logs/<time>_<world>_... under the current folder)",
+    )
     full = run.add_argument_group("full run (--sim full)")
     full.add_argument(
         "--camera-hz", type=positive_float, help=f"camera rate, Hz (default {d.camera_hz:g})"
@@ -521,17 +589,34 @@ def build_parser() -> argparse.ArgumentParser:
         help="run an experiment's grid (resumable: the same --out skips finished runs)",
     )
     batch.add_argument("experiment", help="bundled experiment name (fig5_2) or a TOML path")
-    batch.add_argument("--sim", choices=["graph", "full"], help="override the file's simulator")
-    batch.add_argument("--seeds", type=seed_range, metavar="A-B", help="override the seeds")
-    batch.add_argument("--worlds", metavar="W,W", help="only these of the file's worlds")
+    batch.add_argument(
+        "--sim", choices=["graph", "full"], help="override the file's simulator (default: its)"
+    )
+    batch.add_argument(
+        "--seeds", type=seed_range, metavar="A-B", help="override the seeds (default: the file's)"
+    )
+    batch.add_argument(
+        "--worlds", metavar="W,W", help="only these of the file's worlds (default: all of them)"
+    )
     batch.add_argument("--jobs", type=positive_int, help="worker processes (default: cores)")
-    batch.add_argument("--executor", choices=["local", "ray"], default="local")
-    batch.add_argument("--ray-address", metavar="ADDR", help="an existing Ray cluster")
+    batch.add_argument(
+        "--executor",
+        choices=["local", "ray"],
+        default="local",
+        help="local worker processes, or Ray tasks (default local)",
+    )
+    batch.add_argument(
+        "--ray-address",
+        metavar="ADDR",
+        help="an existing Ray cluster (default: a local Ray started for the batch)",
+    )
     batch.add_argument(
         "--retry-errors", action="store_true", help="run again the runs that ended in an error"
     )
     batch.add_argument(
-        "--out", type=Path, help="output folder (default logs/experiments/<name>/<sim>/)"
+        "--out",
+        type=Path,
+        help="output folder (default ./logs/experiments/<name>/<sim>/ under the current folder)",
     )
     batch.set_defaults(func=_experiment_run)
     report = exp_sub.add_parser("report", help="report.md with figures and statistics")
@@ -542,8 +627,19 @@ def build_parser() -> argparse.ArgumentParser:
     video = sub.add_parser("video", help="render the run video from a recorded MCAP alone")
     video.add_argument("mcap", type=Path, help="run.mcap of a full run")
     video.add_argument("-o", "--output", type=Path, required=True, help="MP4 file to write")
-    video.add_argument("--speed", type=positive_float, default=10.0, help="speed-up over sim time")
+    video.add_argument(
+        "--speed", type=positive_float, default=10.0, help="speed-up over sim time (default 10)"
+    )
     video.set_defaults(func=_video)
+
+    rec = sub.add_parser(
+        "recover", help="make a killed run's truncated MCAP whole (valid, indexed)"
+    )
+    rec.add_argument("mcap", type=Path, help="run.mcap, possibly truncated")
+    rec.add_argument(
+        "-o", "--output", type=Path, help="MCAP file to write (default <name>.recovered.mcap)"
+    )
+    rec.set_defaults(func=_recover)
 
     doctor = sub.add_parser("doctor", help="check that offscreen rendering works here")
     doctor.set_defaults(func=_doctor)

@@ -32,14 +32,22 @@ def handling(handler: Callable[[int, object], None]) -> Iterator[None]:
 
 
 class StopRequest:
-    """While entered, SIGINT and SIGTERM only set :attr:`requested` (polled by the caller)."""
+    """While entered, SIGINT and SIGTERM set :attr:`requested` (polled by the caller).
 
-    def __init__(self) -> None:
+    While :attr:`interrupting` is true they also raise ``KeyboardInterrupt`` where the
+    program is (SIGTERM as SIGINT does): for stretches with no point to poll at, such
+    as a run's start-up. The caller clears it when polling begins.
+    """
+
+    def __init__(self, *, interrupting: bool = False) -> None:
         self.requested = False
+        self.interrupting = interrupting
         self._stack = contextlib.ExitStack()
 
     def _handle(self, signum: int, frame: object) -> None:
         self.requested = True
+        if self.interrupting:
+            raise KeyboardInterrupt
 
     def __enter__(self) -> StopRequest:
         self._stack.enter_context(handling(self._handle))

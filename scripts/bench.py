@@ -6,7 +6,7 @@ Each section lives in ``scripts/benchmarks/<section>.py`` and defines
 machine is shared, so timed figures come with a raw reference measured in the
 same run (e.g. our pipeline against a bare MuJoCo call) and are read as ratios.
 
-    python scripts/bench.py                 # every section
+    python scripts/bench.py                 # every section but the slow ones
     python scripts/bench.py world search    # chosen sections
     python scripts/bench.py --quick --json bench.json
 """
@@ -33,13 +33,26 @@ def available_sections() -> list[str]:
     return sorted(p.stem for p in SECTIONS_DIR.glob("*.py") if not p.stem.startswith("_"))
 
 
+def default_sections() -> list[str]:
+    """The sections run when none is named: all but those marked ``SLOW = True``."""
+    return [s for s in available_sections() if "SLOW = True" not in _source(s)]
+
+
+def _source(section: str) -> str:
+    return (SECTIONS_DIR / f"{section}.py").read_text()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("sections", nargs="*", help=f"any of {available_sections()}")
+    parser.add_argument(
+        "sections",
+        nargs="*",
+        help=f"any of {available_sections()} (default: all but the slow long_run)",
+    )
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
     parser.add_argument("--json", type=Path, help="write the rows to this JSON file")
     args = parser.parse_args(argv)
-    names = args.sections or available_sections()
+    names = args.sections or default_sections()
     unknown = sorted(set(names) - set(available_sections()))
     if unknown:
         parser.exit(2, f"bench: error: unknown section(s) {unknown}; have {available_sections()}\n")

@@ -142,5 +142,5 @@ def test_regeneration_is_byte_identical(tmp_path):
     for path in write_bundled(tmp_path):
         committed = WORLDS_DIR / path.name
         assert path.read_bytes() == committed.read_bytes(), (
-            f"{path.name} differs from worlds/: run `mjsearch world build`"
+            f"{path.name} differs from mjsearch/worlds/: run `mjsearch world build`"
         )

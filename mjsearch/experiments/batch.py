@@ -16,8 +16,10 @@ none is written twice; a last line cut short by a kill is dropped on resume.
 Run again with the same ``DIR`` and it skips every key ``runs.csv`` holds and
 runs the rest, the ones that were in flight included. A run that raises is a
 row with ``outcome = error`` and its message (the traceback in ``error.txt``);
-the batch goes on, and ends with a non-zero status. ``retry_errors`` runs those
-again (their rows are removed first).
+the batch goes on, and ends with a non-zero status. A run whose worker process
+dies under it (killed, out of memory) is run again once by the local executor,
+and is such a row if its worker dies again. ``retry_errors`` runs those again
+(their rows are removed first).
 """
 
 from __future__ import annotations

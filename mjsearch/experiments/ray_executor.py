@@ -52,7 +52,9 @@ def run_on_ray(
             ray.init(address=ray_address, log_to_driver=False)
         else:
             ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
-    task = ray.remote(num_cpus=1, max_retries=0)(execute)
+    # A task whose worker dies (killed, out of memory) runs once more, as on the local
+    # executor; a second death is an error row. Exceptions are caught by execute.
+    task = ray.remote(num_cpus=1, max_retries=1)(execute)
     capacity = max(1, int(ray.cluster_resources().get("CPU", jobs))) * IN_FLIGHT_PER_JOB
     texts: dict[str, str | None] = {}
     queue = list(reversed(pending))

@@ -121,7 +121,7 @@ class Recorder:
         epoch_ns: int = DEFAULT_EPOCH_NS,
         jpeg_quality: int = 85,
         chunk_size: int = MAX_CHUNK_BYTES,
-        flush_interval_s: float = 2.0,
+        flush_interval_s: float = 1.0,
         allow_overwrite: bool = False,
         listener: RecordListener | None = None,
     ) -> None:

@@ -403,6 +403,9 @@ class RecoverReport:
     metadata: int
     attachments: int
     was_complete: bool
+    sim_span_s: tuple[float, float] | None = None
+    """Sim times of the first and last message kept, s (``None`` when none was kept;
+    sim time from the run's ``epoch_ns`` metadata, else from the first message)."""
 
 
 def recover(
@@ -421,6 +424,7 @@ def recover(
         raise ValueError(f"recover: write to a new file, not over {path}")
     was_complete = is_complete(path)
     counts = {"messages": 0, "channels": 0, "metadata": 0, "attachments": 0}
+    first_ns = last_ns = epoch_ns = None
     profile = ""
     with open(out, "wb") as f:
         writer = Writer(f, chunk_size=chunk_size, compression=CompressionType.ZSTD)
@@ -454,8 +458,11 @@ def recover(
                     sequence=rec.sequence,
                 )
                 counts["messages"] += 1
+                first_ns = rec.log_time if first_ns is None else min(first_ns, rec.log_time)
+                last_ns = rec.log_time if last_ns is None else max(last_ns, rec.log_time)
             elif isinstance(rec, Metadata):
                 writer.add_metadata(rec.name, dict(rec.metadata))
+                epoch_ns = _epoch_of(rec.metadata, epoch_ns)
                 counts["metadata"] += 1
             elif isinstance(rec, Attachment):
                 writer.add_attachment(
@@ -469,7 +476,19 @@ def recover(
         if not started:
             raise ValueError(f"recover: {path} does not start with an MCAP header")
         writer.finish()
-    return RecoverReport(was_complete=was_complete, **counts)
+    span = None
+    if first_ns is not None:
+        zero = first_ns if epoch_ns is None else epoch_ns
+        span = ((first_ns - zero) / 1e9, (last_ns - zero) / 1e9)
+    return RecoverReport(was_complete=was_complete, sim_span_s=span, **counts)
+
+
+def _epoch_of(metadata: dict, default: int | None) -> int | None:
+    """The ``epoch_ns`` of a run's metadata record, else ``default``."""
+    try:
+        return int(metadata["epoch_ns"])
+    except (KeyError, ValueError):
+        return default
 
 
 def expected_topics(n_robots: int) -> dict[str, str]:

@@ -41,6 +41,7 @@ from mjsearch.sim.config import ConfigError, RunConfig
 from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
 from mjsearch.sim.lookout import Lookout, view_gate
 from mjsearch.sim.obstacles import place_obstacles
+from mjsearch.sim.result import Startup
 from mjsearch.sim.search_world import (
     TARGET_SEPARATION_M,
     SearchWorld,
@@ -92,27 +93,43 @@ class Snapshot:
 class Episode:
     """A full MuJoCo search run; :meth:`run` returns the coordinator's record."""
 
-    def __init__(self, config: RunConfig) -> None:
+    def __init__(self, config: RunConfig, startup: Startup | None = None) -> None:
         """Build the run in named steps: world, targets, obstacles, model, robots,
         sensing, coordinator, touch counter (each reads what the ones before made).
+        ``startup``, when given, is told each step as it begins (and the world once
+        loaded), so a caller interrupted here knows where. An exception on the way
+        (Ctrl-C included) closes what was started.
 
         Raises:
             WorldError, ConfigError: the world breaks a rule, or the configuration
                 asks what it cannot hold (before anything is built).
         """
+        startup = startup or Startup()
         self.config = config
         self.camera = config.camera()
-        self._load_world()
-        self.rng = np.random.default_rng(config.seed)
-        self._place_targets()  # the first draws of the run's generator (graph contract)
-        self.obstacles = place_obstacles(
-            self.search, config.obstacles, self.rng, self.targets, config.robots
-        )
-        self._build_model()
-        self._make_robots()
-        self._make_sensing()
-        self._make_coordinator()
-        self.touches = TouchCounter(self.model, self.data)
+        try:
+            startup.stage = "loading the world"
+            self._load_world()
+            startup.world = self.world
+            startup.stage = "placing targets and obstacles"
+            self.rng = np.random.default_rng(config.seed)
+            self._place_targets()  # the first draws of the run's generator (graph contract)
+            self.obstacles = place_obstacles(
+                self.search, config.obstacles, self.rng, self.targets, config.robots
+            )
+            startup.stage = "building the model"
+            self._build_model()
+            startup.stage = "preparing the robots' maps"
+            self._make_robots()
+            startup.stage = "starting the cameras"
+            self._make_sensing()
+            startup.stage = "starting the coordinator"
+            self._make_coordinator()
+            self.touches = TouchCounter(self.model, self.data)
+        except BaseException:
+            if hasattr(self, "sensing"):
+                self.sensing.close()
+            raise
         self.interrupted = False
         self.wall_time_s = 0.0
 
@@ -304,7 +321,9 @@ class Episode:
         progress: Callable[[float, int, int], None] | None = None,
         should_stop: Callable[[], bool] | None = None,
     ) -> dict:
-        """Simulate until every target is found, the time limit, or ``should_stop()``."""
+        """Simulate until every target is found, the time limit, or ``should_stop()``.
+        ``progress(sim_time, targets_found, regions_covered)`` is called each control
+        tick (regions covered since the map's last reset)."""
         start = time.perf_counter()
         observers = observers or []
         camera_period = self.camera.period_s
@@ -348,7 +367,7 @@ class Episode:
                 progress(
                     float(self.data.time),
                     len(self.lookout.found_colors),
-                    len(self.coordinator.coverage),
+                    int(np.count_nonzero(~self.coordinator.map.unsearched())),
                 )
         self.sensing.collect()  # the last frames taken: recorded, too late to count
         self.wall_time_s = time.perf_counter() - start

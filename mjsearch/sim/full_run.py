@@ -1,42 +1,53 @@
 """The full run: one MuJoCo episode with its outputs (result, world, MCAP, video).
 
-Ctrl-C and SIGTERM stop the episode at the next control tick; the recorder and
-the video are closed and ``result.json`` is written with outcome
-``interrupted``, so nothing already recorded is lost.
+Ctrl-C and SIGTERM stop the episode at the next control tick (during start-up:
+where it is); the recorder and the video are closed and ``result.json`` is
+written with outcome ``interrupted`` and the ``stage`` reached, so nothing
+already recorded is lost.
 """
 
 from __future__ import annotations
 
 import contextlib
+import sys
 import time
 from pathlib import Path
 
 from mjsearch.signals import StopRequest
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode
-from mjsearch.sim.result import build_result, write_result
+from mjsearch.sim.result import Startup, build_result, interrupted_result, write_result
 
 
 def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dict:
     """Run one full episode of ``config`` and write its outputs (``config.record``,
-    ``config.video``) into ``out_dir``; returns the result. ``progress`` shows a bar."""
-    start = time.perf_counter()
-    with Episode(config) as episode, contextlib.ExitStack() as stack:
-        out_dir.mkdir(parents=True, exist_ok=True)  # only once the run can start
-        (out_dir / "world.xml").write_text(episode.spec.to_xml())
-        observers = []
-        if config.record or config.video:
-            from mjsearch.sim.recording import EpisodeRecording
+    ``config.video``) into ``out_dir``; returns the result. ``progress`` shows the
+    run's progress on stderr (``_Progress``).
 
-            recording = EpisodeRecording(
-                episode,
-                out_dir / "run.mcap" if config.record else None,
-                out_dir / "video.mp4" if config.video else None,
-                speed=config.video_speed,
+    Ctrl-C or SIGTERM during start-up (world, model, maps, cameras, outputs: seconds)
+    stops it where it is: what was opened is closed, and ``result.json`` says
+    ``interrupted`` with the ``stage`` reached. During the search they stop the
+    episode at its next control tick (``stage = "searching"``).
+    """
+    start = time.perf_counter()
+    startup = Startup()
+    with StopRequest(interrupting=True) as stop, contextlib.ExitStack() as stack:
+        try:
+            episode = stack.enter_context(Episode(config, startup))
+            startup.stage = "opening the outputs"
+            observers, bar = _open_outputs(episode, out_dir, stack, progress)
+            stop.interrupting = False
+        except KeyboardInterrupt:
+            stop.interrupting = False
+            stack.close()  # what was opened keeps what it wrote
+            result = interrupted_result(
+                config=config,
+                simulator="full",
+                startup=startup,
+                wall_time_s=time.perf_counter() - start,
             )
-            observers.append(stack.enter_context(recording))
-        bar = stack.enter_context(_Progress(config, enabled=progress))
-        stop = stack.enter_context(StopRequest())
+            write_result(result, out_dir)
+            return result
         record = episode.run(observers, bar, lambda: stop.requested)
         if episode.interrupted:
             record = {**record, "outcome": "interrupted", "end_time": float(episode.data.time)}
@@ -50,6 +61,8 @@ def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dic
             false_finds=episode.lookout.false_finds,
             extra=_extra(episode),
         )
+        if episode.interrupted:
+            result["stage"] = "searching"
         estimated = episode.lookout.estimated_positions()
         for target in result["targets"]:
             target["estimated_position"] = estimated.get(target["index"])
@@ -57,6 +70,29 @@ def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dic
             getattr(observer, "finish", lambda r: None)(result)
     write_result(result, out_dir)
     return result
+
+
+def _open_outputs(
+    episode: Episode, out_dir: Path, stack: contextlib.ExitStack, progress: bool
+) -> tuple[list, _Progress]:
+    """The run's folder with its ``world.xml``, the recording (MCAP, video) as observers
+    and the progress bar, each entered on ``stack``."""
+    config = episode.config
+    out_dir.mkdir(parents=True, exist_ok=True)  # only once the run can start
+    (out_dir / "world.xml").write_text(episode.spec.to_xml())
+    observers = []
+    if config.record or config.video:
+        from mjsearch.sim.recording import EpisodeRecording
+
+        recording = EpisodeRecording(
+            episode,
+            out_dir / "run.mcap" if config.record else None,
+            out_dir / "video.mp4" if config.video else None,
+            speed=config.video_speed,
+        )
+        observers.append(stack.enter_context(recording))
+    bar = _Progress(config, len(episode.world.regions), enabled=progress)
+    return observers, stack.enter_context(bar)
 
 
 def _extra(episode: Episode) -> dict:
@@ -81,36 +117,52 @@ def _extra(episode: Episode) -> dict:
     }
 
 
-class _Progress:
-    """A tqdm bar of sim time with targets found and regions covered."""
+STATUS_EVERY_S = 10.0
+"""Wall time between two status lines when stderr is not a terminal, s."""
 
-    def __init__(self, config: RunConfig, enabled: bool) -> None:
+
+class _Progress:
+    """A run's progress on stderr: sim time, targets found x/G, regions covered y/J
+    (since the map's last reset) and the real-time factor; never a share of
+    ``--max-time`` (a search ends when its targets are found). On a terminal one line
+    redrawn about twice a second; otherwise a status line every ``STATUS_EVERY_S``."""
+
+    def __init__(self, config: RunConfig, n_regions: int, enabled: bool) -> None:
         self.enabled = enabled
-        self.config = config
-        self._bar = None
-        self._shown = 0.0
+        self.label = f"{Path(config.world).stem} {config.strategy.name}"
+        self.n_targets = config.targets
+        self.n_regions = n_regions
+        self.stream = sys.stderr
+        self.tty = enabled and self.stream.isatty()
+        self._every = 0.5 if self.tty else STATUS_EVERY_S
+        self._start = self._last = 0.0
+        self._line = ""
 
     def __enter__(self) -> _Progress:
-        if self.enabled:
-            from tqdm import tqdm
-
-            self._bar = tqdm(
-                total=round(self.config.max_time_s),
-                unit="sim s",
-                desc=f"{Path(self.config.world).stem} {self.config.strategy.name}",
-                dynamic_ncols=True,
-            )
+        self._start = self._last = time.perf_counter()
         return self
 
     def __call__(self, sim_time: float, found: int, covered: int) -> None:
-        if self._bar is None or sim_time - self._shown < 1.0:
+        now = time.perf_counter()
+        if not self.enabled or now - self._last < self._every:
             return
-        self._bar.update(int(sim_time) - int(self._shown))
-        self._shown = float(int(sim_time))
-        self._bar.set_postfix_str(
-            f"targets {found}/{self.config.targets}, regions {covered}", refresh=False
+        self._last = now
+        self._line = self.status(sim_time, found, covered, now - self._start)
+        if self.tty:
+            self.stream.write(f"\r{self._line}\x1b[K")
+        else:
+            self.stream.write(self._line + "\n")
+        self.stream.flush()
+
+    def status(self, sim_time: float, found: int, covered: int, wall_s: float) -> str:
+        """One status line."""
+        factor = sim_time / wall_s if wall_s > 0 else 0.0
+        return (
+            f"{self.label}: sim {sim_time:.1f} s, targets {found}/{self.n_targets}, "
+            f"regions covered {covered}/{self.n_regions}, {factor:.1f}x real time"
         )
 
     def __exit__(self, *exc) -> None:
-        if self._bar is not None:
-            self._bar.close()
+        if self.tty and self._line:
+            self.stream.write("\n")
+            self.stream.flush()

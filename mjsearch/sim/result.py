@@ -5,7 +5,9 @@ Keys (times in seconds of sim time unless named ``wall_*``):
 - ``schema``: ``"mjsearch.result/1"``; ``simulator``: ``"graph"`` or ``"full"``.
 - ``config``: every option of the run (``RunConfig``), the seed included.
 - ``world``: ``name``, ``path``, ``regions`` (ids in index order), ``prior``.
-- ``outcome``: ``found_all``, ``timed_out``, ``stalled``, ``all_failed`` or ``interrupted``.
+- ``outcome``: ``found_all``, ``timed_out``, ``stalled``, ``all_failed`` or ``interrupted``;
+  an interrupted run adds ``stage``, the step it had reached (``searching``, or a
+  start-up step such as ``building the model``; lists are empty before the search).
 - ``search_time_s``: when the last target was found (null unless all were found).
 - ``all_found``, ``timed_out``: booleans; ``end_time_s``: when the run stopped.
 - ``targets``: per target ``index``, ``color``, ``region`` (id), ``position``
@@ -34,7 +36,9 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 from mjsearch.provenance import versions
 from mjsearch.sim.config import RESULT_NEUTRAL, RunConfig
@@ -129,6 +133,50 @@ def build_result(
         "versions": versions(),
         "wall_time_s": wall_time_s,
     }
+
+
+@dataclass
+class Startup:
+    """How far a run's start-up went: the step begun (``stage``) and the world, once
+    loaded (``None`` before)."""
+
+    stage: str = "starting"
+    world: World | None = None
+
+
+def interrupted_result(
+    *, config: RunConfig, simulator: str, startup: Startup, wall_time_s: float
+) -> dict:
+    """The ``result.json`` dict of a run interrupted at ``startup.stage``, before its
+    search began."""
+    record = {
+        "outcome": "interrupted",
+        "search_time": None,
+        "end_time": 0.0,
+        "found": [],
+        "coverage": [],
+        "decisions": [],
+        "events": [],
+        "map_resets": 0,
+        "final_map": None,
+    }
+    result = build_result(
+        config=config,
+        world=startup.world or _unloaded(config),
+        simulator=simulator,
+        targets=(),
+        record=record,
+        wall_time_s=wall_time_s,
+    )
+    result["stage"] = startup.stage
+    return result
+
+
+def _unloaded(config: RunConfig) -> SimpleNamespace:
+    """What ``build_result`` reads of a world, for one not loaded yet: its name only."""
+    return SimpleNamespace(
+        name=Path(config.world).stem, path=config.world, region_ids=(), priors=()
+    )
 
 
 def write_result(result: dict, out_dir: Path) -> Path:

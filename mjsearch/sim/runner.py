@@ -8,7 +8,7 @@ from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.graph import EpisodeResult, run_episode
 from mjsearch.sim.obstacles import obstacle_terrain, place_obstacles
-from mjsearch.sim.result import build_result
+from mjsearch.sim.result import Startup, build_result
 from mjsearch.sim.search_world import (
     TARGET_SEPARATION_M,
     SearchWorld,
@@ -48,13 +48,18 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
     )
 
 
-def run_graph(config: RunConfig) -> dict:
-    """One region-level episode (``--sim graph``); returns the result dict."""
+def run_graph(config: RunConfig, startup: Startup | None = None) -> dict:
+    """One region-level episode (``--sim graph``); returns the result dict. ``startup``,
+    when given, is told the step begun (``loading the world``, ``searching``)."""
     start = time.perf_counter()
+    startup = startup or Startup()
+    startup.stage = "loading the world"
     world = load_world(config.world)
     world.validate(n_robots=config.robots, robot_radius=ROBOT_RADIUS_M)
     config.check_world(len(world.regions))
-    episode = graph_episode(prepare(world, n_robots=config.robots), config)
+    search_world = prepare(world, n_robots=config.robots)
+    startup.world, startup.stage = world, "searching"
+    episode = graph_episode(search_world, config)
     return build_result(
         config=config,
         world=world,

@@ -185,4 +185,19 @@ def prepare(
             view,
         )
         _CACHE[key] = SearchWorld(world, grid, tables, _FLOOR[file_key], starts)
+    if not world.fixed_targets:
+        _check_room_for_targets(world, _FLOOR[file_key])
     return _CACHE[key]
+
+
+def _check_room_for_targets(world: World, floor: tuple[np.ndarray, ...]) -> None:
+    """A region that may hold a target (prior > 0) must have a spot where one fits."""
+    for region, points in zip(world.regions, floor, strict=True):
+        if region.prior > 0 and len(points) == 0:
+            raise WorldError(
+                world.path,
+                f"region/{region.id}",
+                f"prior {region.prior:g} but no spot in it keeps a target "
+                f"{TARGET_CLEARANCE_M + TARGET_RADIUS_M:.2f} m from walls, furniture and doors: "
+                "make the region larger or give it prior 0",
+            )

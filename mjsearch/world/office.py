@@ -94,6 +94,18 @@ BUNDLED_PLANS = {
     )
 }
 
+# Small worlds (J = 4, 5, 7, 8; office_06 is the J = 6 one) for the exact optimality gap
+# (mjsearch/planning/optimality.py). small_04's corridor is not a region of its own.
+SMALL_PLANS = {
+    plan.name: plan
+    for plan in (
+        OfficePlan(name="small_04", seed=4, wings=(_wing(2, 2, 0),)),
+        OfficePlan(name="small_05", seed=5, wings=(_wing(2, 2, 1),)),
+        OfficePlan(name="small_07", seed=7, wings=(_wing(3, 2, 2),)),
+        OfficePlan(name="small_08", seed=8, wings=(_wing(3, 3, 2),)),
+    )
+}
+
 
 @dataclass(frozen=True)
 class _Rect:
@@ -435,5 +447,6 @@ def write_office(plan: OfficePlan, path: Path) -> Path:
 
 
 def write_bundled(out_dir: Path) -> list[Path]:
-    """Regenerate every bundled world into ``out_dir``."""
-    return [write_office(plan, out_dir / f"{name}.xml") for name, plan in BUNDLED_PLANS.items()]
+    """Regenerate every bundled world (the paper's and the small ones) into ``out_dir``."""
+    plans = {**BUNDLED_PLANS, **SMALL_PLANS}
+    return [write_office(plan, out_dir / f"{name}.xml") for name, plan in plans.items()]

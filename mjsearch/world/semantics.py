@@ -24,16 +24,21 @@ from mjsearch.planning.grid import Box, GridMap
 from mjsearch.world.errors import WorldError
 from mjsearch.world.palette import TARGET_COLORS, color_of
 from mjsearch.world.rasterize import footprint_bounds, geom_footprint, grid_from_footprints
+from mjsearch.world.xml_numbers import check_numbers
 
 PRIOR_TOLERANCE = 1e-6
 DEFAULT_RESOLUTION_M = 0.05
 # The world layer sits below robot/: callers pass the robot's radius in
 # (``mjsearch.robot.model.ROBOT_RADIUS_M`` for the P3-DX), so it has one source.
 SEMANTIC_SITE_GROUP = 5
+MAX_WORLD_SIZE_M = 200.0
+"""Longest side of a world's bounds (regions, obstacles, spawns), m: at the default
+resolution its occupancy grid has at most 4000 × 4000 cells."""
 
 _O = mujoco.mjtObj
 _REGION = re.compile(r"^region/([^/]+)(?:/([^/]+))?$")
 _SPAWN = re.compile(r"^spawn/(.+)$")
+_SPAWN_INDEX = re.compile(r"^(0|[1-9][0-9]*)$")
 _BUNDLED = re.compile(r"^office_\d\d$")
 
 
@@ -226,8 +231,10 @@ class World:
 
         Raises:
             WorldError: fewer spawns than robots, a spawn inside an obstacle
-                (closer than ``robot_radius`` to one), an unreachable region, or a
-                fixed target that breaks a rule of ``fixed_target_colours``.
+                (closer than ``robot_radius`` to one), a region that holds no grid
+                cell, an unreachable region, a region whose reachable floor is in
+                parts that no path joins, an entry point in an obstacle or off that
+                floor, or a fixed target that breaks a rule of ``fixed_target_colours``.
         """
         if n_robots > len(self.spawns):
             raise WorldError(
@@ -248,8 +255,19 @@ class World:
                     f"than the robot radius {robot_radius:.2f} m to one; move it to open floor",
                 )
             cells.append(cell)
-        reach = grid.reachable_from(cells[:n_robots] or cells)
+        team = cells[:n_robots] or cells
+        reach = grid.reachable_from(team)
+        first_spawn: dict[int, int] = {}  # component → the first team spawn in it
+        for k, cell in enumerate(team):
+            first_spawn.setdefault(grid.component_of(*cell), k)
         for region, mask in zip(self.regions, self.region_masks(grid), strict=True):
+            if not mask.any():
+                raise WorldError(
+                    self.path,
+                    f"region/{region.id}",
+                    f"its boxes ({region.area:.2g} m²) hold the centre of no cell of the "
+                    f"{grid.resolution:g} m grid; make the region larger",
+                )
             if not (mask & reach).any():
                 raise WorldError(
                     self.path,
@@ -257,6 +275,34 @@ class World:
                     "no robot can reach this region from the spawn points (with the robot "
                     f"radius {robot_radius:.2f} m); widen its door or remove what blocks it",
                 )
+            parts = sorted(set(np.unique(grid.components[mask & reach]).tolist()) - {0})
+            if len(parts) > 1:
+                by = [f"spawn/{first_spawn[part]}" for part in parts]
+                raise WorldError(
+                    self.path,
+                    f"region/{region.id}",
+                    f"its free floor lies in {len(parts)} parts that no path joins (reached "
+                    f"from {' and '.join(by)}), but a robot covers a region in one piece: "
+                    "split it into one region per part, or open a way between the parts",
+                )
+            if region.entry is not None:
+                x, y = region.entry
+                cell = grid.world_to_cell(x, y)
+                where = f"the entry point ({x:.2f}, {y:.2f})"
+                if not grid.contains(*cell) or grid.blocked[cell]:
+                    raise WorldError(
+                        self.path,
+                        f"entry/{region.id}",
+                        f"{where} is inside an obstacle or closer than the robot radius "
+                        f"{robot_radius:.2f} m to one; move it to open floor",
+                    )
+                if grid.component_of(*cell) not in parts:
+                    raise WorldError(
+                        self.path,
+                        f"entry/{region.id}",
+                        f"no robot can reach {where} from the region's free floor; move it "
+                        "onto the region's floor where a robot comes",
+                    )
         self.fixed_target_colors()
 
 
@@ -282,11 +328,24 @@ def load_world(name_or_path: str | Path) -> World:
             quoted), or it breaks a rule of the world format.
     """
     path = resolve_world_path(name_or_path)
+    check_numbers(path)
+    # MuJoCo prints its warnings (a NaN it read, say) to stderr and MUJOCO_LOG.TXT in
+    # the current folder, naming no element: take them, and refuse the file instead.
+    warnings: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warnings.append)
     try:
         model = mujoco.MjSpec.from_file(str(path)).compile()
     except ValueError as exc:
         message = " ".join(str(exc).split())
         raise WorldError(path, "mujoco", f'MuJoCo cannot compile this file: "{message}"') from None
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    if warnings:
+        check_numbers(path, every_attribute=True)  # names the element of a NaN
+        message = " ".join(warnings[0].split())
+        fix = "replace each NaN in it with a number" if "NaN" in message else "fix what it names"
+        raise WorldError(path, "mujoco", f'MuJoCo warns about this file: "{message}"; {fix}')
     return read_semantics(model, path)
 
 
@@ -302,17 +361,21 @@ def read_semantics(model: mujoco.MjModel, path: Path | str) -> World:
     regions = _read_regions(model, data, path)
     priors = _read_priors(model, path)
     _check_priors(regions, priors, path)
-    entries = _read_entries(model, data, path, regions)
+    entries = _read_entries(model, data, path, regions)  # checked below
     region_list = tuple(
         Region(rid, tuple(boxes), priors[rid], entries.get(rid)) for rid, boxes in regions.items()
     )
     floor = _read_floor(model, data, path)
     obstacles, unknown = _read_obstacles(model, floor)
+    spawns = _read_spawns(model, data, path)
+    _check_extent(model, data, path, regions, spawns, obstacles + unknown)
+    _check_on_floor(model, data, path, floor, regions, spawns)
+    _check_entries(path, regions, entries)
     return World(
         path=path,
         model=model,
         regions=region_list,
-        spawns=_read_spawns(model, data, path),
+        spawns=spawns,
         floor_geom=floor,
         obstacle_geoms=obstacles,
         unknown_obstacle_geoms=unknown,
@@ -347,6 +410,8 @@ def _read_regions(model, data, path) -> dict[str, list[Box]]:
             hx, hy = hy, hx
         cx, cy = data.site_xpos[i][:2]
         box = (float(cx - hx), float(cy - hy), float(cx + hx), float(cy + hy))
+        if not all(math.isfinite(v) for v in box):
+            raise WorldError(path, f"site {name!r}", "its position or size is not finite")
         regions.setdefault(match.group(1), []).append(box)
     if not regions:
         raise WorldError(
@@ -384,7 +449,9 @@ def _check_priors(regions: dict, priors: dict[str, float], path: Path) -> None:
                 f'prior names no region: add <site name="region/{rid}" type="box" .../> '
                 "or remove the prior",
             )
-        if not math.isfinite(value) or value < 0:
+        if not math.isfinite(value):
+            raise WorldError(path, f"prior/{rid}", f"prior {value} is not a finite number ≥ 0")
+        if value < 0:
             raise WorldError(path, f"prior/{rid}", f"prior {value} is negative; priors are ≥ 0")
     total = sum(priors.values())
     if abs(total - 1.0) > PRIOR_TOLERANCE:
@@ -409,6 +476,21 @@ def _read_entries(model, data, path, regions) -> dict[str, tuple[float, float]]:
     return entries
 
 
+def _check_entries(path, regions, entries) -> None:
+    """A given entry point lies in one of its region's boxes."""
+    eps = 1e-6
+    for rid, (x, y) in entries.items():
+        if not any(
+            b[0] - eps <= x <= b[2] + eps and b[1] - eps <= y <= b[3] + eps for b in regions[rid]
+        ):
+            raise WorldError(
+                path,
+                f"entry/{rid}",
+                f"the entry point ({x:.4g}, {y:.4g}) lies outside region/{rid}; "
+                "move it into one of the region's boxes",
+            )
+
+
 def _read_spawns(model, data, path) -> tuple[Spawn, ...]:
     spawns = {}
     for i in range(model.nsite):
@@ -416,16 +498,26 @@ def _read_spawns(model, data, path) -> tuple[Spawn, ...]:
         match = _SPAWN.match(name)
         if match is None:
             continue
-        if not match.group(1).isdigit():
-            raise WorldError(path, f"site {name!r}", "spawn sites are named spawn/0, spawn/1, …")
+        if not _SPAWN_INDEX.match(match.group(1)):
+            raise WorldError(
+                path,
+                f"site {name!r}",
+                "spawn sites are named spawn/0, spawn/1, … (a number, no sign or leading zero)",
+            )
         rot = data.site_xmat[i].reshape(3, 3)
         x, y = data.site_xpos[i][:2]
         yaw = math.atan2(rot[1, 0], rot[0, 0])
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            raise WorldError(path, f"site {name!r}", "its position or heading is not finite")
         spawns[int(match.group(1))] = Spawn(int(match.group(1)), float(x), float(y), yaw)
     for k in range(len(spawns)):
         if k not in spawns:
+            after = min(i for i in spawns if i > k)
             raise WorldError(
-                path, f"spawn/{k}", "spawn sites must be numbered 0, 1, 2, … without gaps"
+                path,
+                f"spawn/{after}",
+                f"there is no spawn/{k}, but spawn sites are numbered 0, 1, 2, … without gaps: "
+                f"rename spawn/{after} to spawn/{k}",
             )
     return tuple(spawns[k] for k in range(len(spawns)))
 
@@ -465,6 +557,89 @@ def _read_obstacles(model, floor: int) -> tuple[tuple[int, ...], tuple[int, ...]
         names = (_name(model, _O.mjOBJ_GEOM, g), _name(model, _O.mjOBJ_BODY, model.geom_bodyid[g]))
         (unknown if any(n.startswith("obstacle/") for n in names) else known).append(g)
     return tuple(known), tuple(unknown)
+
+
+def _geom_label(model, g: int) -> str:
+    name = _name(model, _O.mjOBJ_GEOM, g)
+    if name:
+        return f"geom {name!r}"
+    body = _name(model, _O.mjOBJ_BODY, model.geom_bodyid[g])
+    return f"geom #{g} of body {body!r}" if body else f"geom #{g}"
+
+
+def _check_extent(model, data, path, regions, spawns, geoms) -> None:
+    """Every part of the map is finite and the world fits in ``MAX_WORLD_SIZE_M``."""
+    parts: list[tuple[str, Box]] = [
+        (f"region/{r}", b) for r, boxes in regions.items() for b in boxes
+    ]
+    parts += [(f"spawn/{s.index}", (s.x, s.y, s.x, s.y)) for s in spawns]
+    for g in geoms:
+        fp = geom_footprint(model, data, g)
+        if fp is not None:
+            parts.append((_geom_label(model, g), tuple(float(v) for v in footprint_bounds(fp))))
+    for label, box in parts:
+        if not all(math.isfinite(v) for v in box):
+            raise WorldError(path, label, "its position or size is not finite; give finite numbers")
+    b = np.array([box for _, box in parts])
+    width, height = b[:, 2].max() - b[:, 0].min(), b[:, 3].max() - b[:, 1].min()
+    if max(width, height) <= MAX_WORLD_SIZE_M:
+        return
+    cx = np.median((b[:, 0] + b[:, 2]) / 2)
+    cy = np.median((b[:, 1] + b[:, 3]) / 2)
+    reach = np.maximum(np.abs(b[:, [0, 2]] - cx).max(axis=1), np.abs(b[:, [1, 3]] - cy).max(axis=1))
+    label, (x0, y0, x1, y1) = parts[int(np.argmax(reach))]
+    raise WorldError(
+        path,
+        label,
+        f"it spans x {x0:.4g} … {x1:.4g} m, y {y0:.4g} … {y1:.4g} m, which makes the world "
+        f"{width:.4g} m × {height:.4g} m; a world is at most {MAX_WORLD_SIZE_M:g} m across: "
+        "move or shrink it",
+    )
+
+
+def _check_on_floor(model, data, path, floor: int, regions, spawns) -> None:
+    """With a box floor, every region box and spawn point stands on its top."""
+    if model.geom_type[floor] != mujoco.mjtGeom.mjGEOM_BOX:
+        return  # a plane is infinite
+    centre = data.geom_xpos[floor]
+    rot = data.geom_xmat[floor].reshape(3, 3)
+    hx, hy = model.geom_size[floor][:2]
+    corners = np.array([centre + rot @ (u, v, 0.0) for u in (-hx, hx) for v in (-hy, hy)])
+    (fx0, fy0), (fx1, fy1) = corners[:, :2].min(axis=0), corners[:, :2].max(axis=0)
+    covers = f"geom 'floor' covers x {fx0:.4g} … {fx1:.4g} m, y {fy0:.4g} … {fy1:.4g} m"
+
+    def on_floor(x: float, y: float) -> bool:
+        u, v, _ = rot.T @ (np.array([x, y, centre[2]]) - centre)
+        return abs(u) <= hx + 1e-6 and abs(v) <= hy + 1e-6
+
+    def box_on_floor(box: Box) -> bool:
+        x0, y0, x1, y1 = box
+        return all(on_floor(x, y) for x in (x0, x1) for y in (y0, y1))
+
+    if not any(box_on_floor(b) for boxes in regions.values() for b in boxes):
+        raise WorldError(
+            path,
+            "geom 'floor'",
+            f"it covers x {fx0:.4g} … {fx1:.4g} m, y {fy0:.4g} … {fy1:.4g} m, but no region "
+            "stands on it; move or enlarge the floor box to hold the regions",
+        )
+    for rid, boxes in regions.items():
+        for x0, y0, x1, y1 in boxes:
+            if not box_on_floor((x0, y0, x1, y1)):
+                raise WorldError(
+                    path,
+                    f"region/{rid}",
+                    f"its box x {x0:.4g} … {x1:.4g} m, y {y0:.4g} … {y1:.4g} m reaches off "
+                    f"the floor ({covers}); move the region onto the floor or enlarge the floor",
+                )
+    for s in spawns:
+        if not on_floor(s.x, s.y):
+            raise WorldError(
+                path,
+                f"spawn/{s.index}",
+                f"spawn point ({s.x:.4g}, {s.y:.4g}) is off the floor ({covers}); "
+                "move it onto the floor",
+            )
 
 
 def _read_fixed_targets(model, data) -> tuple[FixedTarget, ...]:

@@ -2,8 +2,9 @@
 
 The Foxglove SDK writes its well-known schemas (``foxglove.FrameTransforms``, …)
 as protobuf, each channel's schema record holding a ``FileDescriptorSet``. This
-module decodes them with a small wire-format reader driven by that descriptor
-set, so reading a run needs nothing beyond ``mcap`` (no ``protobuf`` package):
+module decodes them with message classes built from that descriptor set (by
+``mcap-protobuf-support``, parsed by ``protobuf``), so any recorded version of a
+schema reads back, and hands them on as plain data:
 
 - a message decodes to a ``dict`` keyed by the proto field names (snake_case),
   with proto3 defaults filled in for absent fields; nested messages are dicts
@@ -21,211 +22,97 @@ torn tail, and :func:`recover` rewrites such a file into a valid, indexed MCAP.
 from __future__ import annotations
 
 import json
-import struct
 from collections import defaultdict
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from google.protobuf.descriptor import FieldDescriptor
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Attachment, Channel, Footer, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
+from mcap_protobuf.decoder import DecoderFactory
 
-# ---------------------------------------------------------------- wire format
-_VARINT, _I64, _LEN, _I32 = 0, 1, 2, 5
-
-# FieldDescriptorProto.Type
-_DOUBLE, _FLOAT, _INT64, _UINT64, _INT32, _FIXED64, _FIXED32, _BOOL = 1, 2, 3, 4, 5, 6, 7, 8
-_STRING, _GROUP, _MESSAGE, _BYTES, _UINT32, _ENUM = 9, 10, 11, 12, 13, 14
-_SFIXED32, _SFIXED64, _SINT32, _SINT64 = 15, 16, 17, 18
-_REPEATED = 3
-_VARINT_TYPES = {_INT64, _UINT64, _INT32, _BOOL, _UINT32, _ENUM, _SINT32, _SINT64}
-_FIXED_FMT = {_DOUBLE: "<d", _FLOAT: "<f", _FIXED64: "<Q", _FIXED32: "<I"}
-_FIXED_FMT |= {_SFIXED64: "<q", _SFIXED32: "<i"}
-_NP_DTYPE = {_DOUBLE: "<f8", _FLOAT: "<f4"}
-
-
-def _varint(buf: bytes, i: int) -> tuple[int, int]:
-    result = shift = 0
-    while True:
-        b = buf[i]
-        i += 1
-        result |= (b & 0x7F) << shift
-        if b < 0x80:
-            return result, i
-        shift += 7
-
-
-def _fields(buf: bytes) -> Iterator[tuple[int, int, Any]]:
-    """``(field number, wire type, raw value)`` of every field in ``buf``."""
-    i, n = 0, len(buf)
-    while i < n:
-        key, i = _varint(buf, i)
-        num, wt = key >> 3, key & 7
-        if wt == _VARINT:
-            v, i = _varint(buf, i)
-        elif wt == _LEN:
-            ln, i = _varint(buf, i)
-            v = buf[i : i + ln]
-            i += ln
-        elif wt == _I64:
-            v = buf[i : i + 8]
-            i += 8
-        elif wt == _I32:
-            v = buf[i : i + 4]
-            i += 4
-        else:
-            raise ValueError(f"protobuf wire type {wt} (groups) is not supported")
-        yield num, wt, v
-
-
-def _signed(v: int, bits: int) -> int:
-    return v - (1 << bits) if v >= 1 << (bits - 1) else v
-
-
-def _scalar(ftype: int, v: int) -> Any:
-    if ftype in (_INT64, _INT32, _ENUM):  # negatives are 10-byte two's complement varints
-        return _signed(v, 64)
-    if ftype in (_UINT64, _UINT32):
-        return v
-    if ftype == _BOOL:
-        return bool(v)
-    if ftype in (_SINT32, _SINT64):
-        return (v >> 1) ^ -(v & 1)
-    raise ValueError(f"field type {ftype} is not a varint type")
-
-
-@dataclass(frozen=True, slots=True)
-class _Field:
-    name: str
-    ftype: int
-    repeated: bool
-    type_name: str  # fully qualified, no leading dot ("" for scalars)
-
-
-@dataclass(frozen=True, slots=True)
-class _MessageType:
-    name: str
-    fields: dict[int, _Field]
-
-
-def _default(f: _Field) -> Any:
-    if f.repeated:
-        return np.zeros(0, _NP_DTYPE[f.ftype]) if f.ftype in _NP_DTYPE else []
-    if f.ftype == _MESSAGE:
-        return None
-    if f.ftype == _STRING:
-        return ""
-    if f.ftype == _BYTES:
-        return b""
-    if f.ftype == _BOOL:
-        return False
-    return 0.0 if f.ftype in (_DOUBLE, _FLOAT) else 0
+# ------------------------------------------------------------------ protobuf
+_FLOAT_DTYPES = {FieldDescriptor.TYPE_DOUBLE: "<f8", FieldDescriptor.TYPE_FLOAT: "<f4"}
+# How one field becomes a dict value (see the module docstring).
+_SCALAR, _MESSAGE, _MESSAGES, _FLOATS, _LIST = range(5)
 
 
 class ProtobufDecoder:
-    """Decodes protobuf messages described by a serialized ``FileDescriptorSet``."""
+    """Decodes protobuf messages described by a serialized ``FileDescriptorSet``.
+
+    The message classes come from ``mcap-protobuf-support``'s :class:`DecoderFactory`
+    (built from the descriptor set, once per message type); parsing is the
+    ``protobuf`` runtime's. :meth:`decode` turns the parsed message into plain data.
+    """
 
     def __init__(self, file_descriptor_set: bytes) -> None:
-        self.types: dict[str, _MessageType] = {}
-        for num, _, file_buf in _fields(file_descriptor_set):
-            if num == 1:  # FileDescriptorSet.file
-                self._read_file(file_buf)
+        self._data = file_descriptor_set
+        self._factory = DecoderFactory()
+        self._parsers: dict[str, Callable[[bytes], Any]] = {}
+        self._plans: dict[Any, list[tuple[str, int, Any]]] = {}
 
-    def _read_file(self, buf: bytes) -> None:
-        package, messages = "", []
-        for num, _, v in _fields(buf):
-            if num == 2:  # package
-                package = v.decode()
-            elif num == 4:  # message_type
-                messages.append(v)
-        for m in messages:
-            self._read_message(m, package)
-
-    def _read_message(self, buf: bytes, scope: str) -> None:
-        name, fields, nested = "", {}, []
-        for num, _, v in _fields(buf):
-            if num == 1:
-                name = v.decode()
-            elif num == 2:
-                f = self._read_field(v)
-                fields[f[0]] = f[1]
-            elif num == 3:
-                nested.append(v)
-        full = f"{scope}.{name}" if scope else name
-        self.types[full] = _MessageType(full, fields)
-        for n in nested:
-            self._read_message(n, full)
-
-    @staticmethod
-    def _read_field(buf: bytes) -> tuple[int, _Field]:
-        name, number, label, ftype, type_name = "", 0, 1, 0, ""
-        for num, _, v in _fields(buf):
-            if num == 1:
-                name = v.decode()
-            elif num == 3:
-                number = v
-            elif num == 4:
-                label = v
-            elif num == 5:
-                ftype = v
-            elif num == 6:
-                type_name = v.decode().lstrip(".")
-        return number, _Field(name, ftype, label == _REPEATED, type_name)
+    def _parser(self, type_name: str) -> Callable[[bytes], Any]:
+        parse = self._parsers.get(type_name)
+        if parse is None:
+            # The factory caches its classes by schema id: one id per type name here.
+            schema = Schema(
+                id=len(self._parsers) + 1, name=type_name, encoding="protobuf", data=self._data
+            )
+            try:
+                parse = self._factory.decoder_for("protobuf", schema)
+            except McapError as e:
+                raise KeyError(
+                    f"message type {type_name!r} is not in the schema's descriptor set ({e})"
+                ) from None
+            self._parsers[type_name] = parse
+        return parse
 
     def decode(self, type_name: str, buf: bytes) -> dict[str, Any]:
         """Decode ``buf`` as message ``type_name`` (e.g. ``"foxglove.LaserScan"``)."""
-        try:
-            mtype = self.types[type_name]
-        except KeyError:
-            raise KeyError(
-                f"message type {type_name!r} is not in the schema's descriptor set; "
-                f"it has {sorted(self.types)}"
-            ) from None
-        out: dict[str, Any] = {}
-        for num, wt, v in _fields(buf):
-            f = mtype.fields.get(num)
-            if f is None:
-                continue  # unknown field: skipped, as protobuf does
-            if f.ftype == _MESSAGE:
-                val = self.decode(f.type_name, v)
-            elif f.ftype == _STRING:
-                val = v.decode()
-            elif f.ftype == _BYTES:
-                val = bytes(v)
-            elif wt == _LEN:  # packed repeated scalars
-                out.setdefault(f.name, []).extend(self._packed(f.ftype, v))
-                continue
-            elif wt == _VARINT:
-                val = _scalar(f.ftype, v)
-            else:
-                val = struct.unpack(_FIXED_FMT[f.ftype], v)[0]
-            if f.repeated:
-                out.setdefault(f.name, []).append(val)
-            else:
-                out[f.name] = val
-        for f in mtype.fields.values():
-            if f.name not in out:
-                out[f.name] = _default(f)
-            elif f.repeated and f.ftype in _NP_DTYPE:
-                out[f.name] = np.asarray(out[f.name], dtype=_NP_DTYPE[f.ftype])
-        return out
+        return self._to_dict(self._parser(type_name)(buf))
 
-    @staticmethod
-    def _packed(ftype: int, v: bytes) -> Iterable[Any]:
-        if ftype in _FIXED_FMT:
-            fmt = _FIXED_FMT[ftype]
-            return [x[0] for x in struct.iter_unpack(fmt, v)]
-        if ftype in _VARINT_TYPES:
-            vals, i = [], 0
-            while i < len(v):
-                x, i = _varint(v, i)
-                vals.append(_scalar(ftype, x))
-            return vals
-        raise ValueError(f"field type {ftype} cannot be packed")
+    def _plan(self, descriptor: Any) -> list[tuple[str, int, Any]]:
+        plan = self._plans.get(descriptor)
+        if plan is None:
+            plan = []
+            for f in descriptor.fields:
+                if f.message_type is not None and f.message_type.GetOptions().map_entry:
+                    raise ValueError(f"{descriptor.full_name}.{f.name}: map fields unsupported")
+                if f.is_repeated:
+                    if f.message_type is not None:
+                        plan.append((f.name, _MESSAGES, None))
+                    elif f.type in _FLOAT_DTYPES:
+                        plan.append((f.name, _FLOATS, np.dtype(_FLOAT_DTYPES[f.type])))
+                    else:
+                        plan.append((f.name, _LIST, None))
+                elif f.message_type is not None:
+                    plan.append((f.name, _MESSAGE, None))
+                else:
+                    plan.append((f.name, _SCALAR, None))
+            self._plans[descriptor] = plan
+        return plan
+
+    def _to_dict(self, msg: Any) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for name, kind, dtype in self._plan(msg.DESCRIPTOR):
+            v = getattr(msg, name)
+            if kind == _SCALAR:
+                out[name] = v
+            elif kind == _MESSAGE:
+                out[name] = self._to_dict(v) if msg.HasField(name) else None
+            elif kind == _MESSAGES:
+                out[name] = [self._to_dict(m) for m in v]
+            elif kind == _FLOATS:
+                out[name] = np.fromiter(v, dtype, len(v))
+            else:
+                out[name] = list(v)
+        return out
 
 
 def stamp_ns(stamp: dict[str, int] | None) -> int:

@@ -6,6 +6,10 @@ the file as they fill, and a chunk is also finished and flushed at least every
 ``flush_interval_s`` seconds of wall time. A *listener* (the video) is handed
 every record written, as written: the metadata, the channels' schemas, and each
 message's topic, log time and bytes, in write order; it closes with the file.
+With a :class:`~mjsearch.record.live.LiveView`, a Foxglove WebSocket server on the
+same context serves the same channels and messages as they are written
+(:mod:`~mjsearch.record.live`); it starts before the file is made and stops after it
+is closed.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from typing import Any, Protocol
 import foxglove
 from foxglove import messages as fm
 
+from mjsearch.record import live as live_view
 from mjsearch.record.channels import RunChannels
 from mjsearch.record.message_parts import timestamp
 from mjsearch.record.plain_data import METADATA_NAME, WORLD_ATTACHMENT
@@ -64,6 +69,7 @@ class RunMcap:
         flush_interval_s: float,
         allow_overwrite: bool,
         listener: RecordListener | None,
+        live: live_view.LiveView | None = None,
     ) -> None:
         if not 0 < chunk_size <= MAX_CHUNK_BYTES:
             raise ValueError(
@@ -76,12 +82,21 @@ class RunMcap:
         self._closed = False
         self._last_ns: dict[str, int] = {}
         self._context = foxglove.Context()  # held: its channels close with it
-        self._writer = _open(path, int(chunk_size), allow_overwrite, self._context)
+        # The server first: a port in use fails before the file is made.
+        self._server = None if live is None else live_view.start_server(self._context, live)
+        try:
+            self._writer = _open(path, int(chunk_size), allow_overwrite, self._context)
+        except BaseException:
+            self._stop_server()
+            raise
         try:
             self.channels = RunChannels(self._context, n_robots)
             self._write_header(metadata, world_xml)
         except BaseException:
-            self._writer.close()
+            try:
+                self._writer.close()
+            finally:
+                self._stop_server()
             raise
         self._described = {
             ch.id(): (ch.topic(), ch.schema_name(), ch.message_encoding)
@@ -144,15 +159,24 @@ class RunMcap:
             self._last_flush = time.monotonic()
 
     def close(self) -> None:
-        """Write the summary and close the file, then the listener. Idempotent."""
-        # Both closes are idempotent and run every time, so a signal handler that calls
+        """Write the summary and close the file, then the listener and the live server.
+        Idempotent."""
+        # The closes are idempotent and run every time, so a signal handler that calls
         # close() while an interrupted close() is in progress still finishes the file.
         self._closed = True
         try:
             self._writer.close()
         finally:
-            if self.listener is not None:
-                self.listener.close()
+            try:
+                if self.listener is not None:
+                    self.listener.close()
+            finally:
+                self._stop_server()
+
+    def _stop_server(self) -> None:
+        server, self._server = self._server, None
+        if server is not None:
+            live_view.stop_server(server)
 
 
 def _open(path: Path, chunk_size: int, allow_overwrite: bool, ctx: foxglove.Context) -> Any:

@@ -48,6 +48,7 @@ from mjsearch.record import map_messages as maps
 from mjsearch.record import robot_messages as robot_msgs
 from mjsearch.record import scene_messages as scene
 from mjsearch.record import search_messages as search
+from mjsearch.record.live import LiveView
 from mjsearch.record.mcap_file import MAX_CHUNK_BYTES, RecorderClosed, RecordListener, RunMcap
 from mjsearch.record.plain_data import (
     DEFAULT_EPOCH_NS,
@@ -105,6 +106,9 @@ class Recorder:
         allow_overwrite: replace an existing file at ``path``.
         listener: handed every record written (``mcap_file.RecordListener``, e.g. a
             ``VideoFeed``); the recorder closes it on :meth:`close`.
+        live: serve the run as it is written on a Foxglove WebSocket server at
+            ``live.host:live.port`` (``record.live``; its ``speed`` is the episode's to
+            keep), stopped on :meth:`close`; ``LiveServerError`` if it cannot bind.
     """
 
     def __init__(
@@ -124,6 +128,7 @@ class Recorder:
         flush_interval_s: float = 1.0,
         allow_overwrite: bool = False,
         listener: RecordListener | None = None,
+        live: LiveView | None = None,
     ) -> None:
         if n_robots < 1:
             raise ValueError(f"Recorder: n_robots must be ≥ 1, got {n_robots}")
@@ -156,6 +161,7 @@ class Recorder:
             flush_interval_s=flush_interval_s,
             allow_overwrite=allow_overwrite,
             listener=listener,
+            live=live,
         )
         self._ch = self._file.channels
         self.flush_interval_s = self._file.flush_interval_s

@@ -20,6 +20,7 @@ from mjsearch.cli import main
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.record import readback
 from mjsearch.record.mcap_recorder import DEFAULT_EPOCH_NS
+from mjsearch.record.video_config import VideoConfig
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind
 from mjsearch.sim.episode import Episode
@@ -155,7 +156,8 @@ def test_video_is_h264_at_the_speed_up_and_not_blank(office_run, tmp_path, sourc
         assert main(["video", str(out / "run.mcap"), "-o", str(video)]) == 0
     info, seconds = video_info(video)
     assert "h264" in info and "yuv420p" in info
-    assert seconds == pytest.approx(result["end_time_s"] / SPEED, abs=1.0)
+    held = VideoConfig().hold_s  # the end of the search, held
+    assert seconds == pytest.approx(result["end_time_s"] / SPEED + held, abs=1.0)
     frame = first_frame(video)
     assert frame.std() > 20 and len(np.unique(frame.reshape(-1, 3), axis=0)) > 50
 

@@ -16,7 +16,8 @@ stamped at or before ``t_j = j · speed / fps``. A message written at most
 ``VideoConfig.reorder_s`` of sim time after later-stamped ones (a laser sweep
 logged after the control tick, an event logged at the next tick) is put back in
 time order first; only the latest message of each shown topic is decoded, when
-a frame shows it. Drawing: :mod:`mjsearch.record.video_frame`.
+a frame shows it. At the end every message is applied and the final state is held
+for ``VideoConfig.hold_s`` of video. Drawing: :mod:`mjsearch.record.video_frame`.
 """
 
 from __future__ import annotations
@@ -128,7 +129,8 @@ class VideoFeed:
             self._take(m)
 
     def close(self) -> None:
-        """Draw what is left and finish the file (one frame if nothing came). Idempotent."""
+        """Draw what is left, hold the final state and finish the file (only the held end
+        frames if nothing came). Idempotent."""
         if self._closed:
             return
         self._closed = True

@@ -21,6 +21,8 @@ class VideoConfig:
     """Width of each camera view, px."""
     caption_px: int = 32
     """Height of the caption bar, px."""
+    hold_s: float = 2.0
+    """Video seconds the final state (every message applied, at the end time) is held."""
     crf: int = 23
     """x264 constant rate factor (lower is better, 18–28 sensible)."""
     preset: str = "veryfast"
@@ -35,6 +37,8 @@ class VideoConfig:
             raise ValueError(
                 f"VideoConfig: need speed > 0 and fps ≥ 1, got {self.speed}, {self.fps}"
             )
+        if not self.hold_s >= 0:
+            raise ValueError(f"VideoConfig: need hold_s ≥ 0 s, got {self.hold_s}")
         if not self.reorder_s >= 0:
             raise ValueError(f"VideoConfig: need reorder_s ≥ 0 s, got {self.reorder_s}")
 

@@ -1,36 +1,55 @@
 """Drawing one video frame (OpenCV on NumPy images) from a :class:`ShownState`.
 
 Beside each other: a top-down map (obstacles, regions shaded by probability
-relative to the current maximum, the robots with their paths, the targets,
-ringed once found) and every robot's latest camera image with its detection
-boxes, under a caption with sim time, strategy and targets found. The map layer
-is redrawn only when the state's map changed; the rest is drawn per frame.
+relative to the current maximum and labelled to fit, the robots with their trails
+and planned paths, the targets, ringed once found) and every robot's latest camera
+image with its detection boxes; above, a caption with sim time, strategy and
+targets found; below, the legend (:mod:`mjsearch.record.video_legend`). The map
+layer is redrawn only when the state's map changed; the rest is drawn per frame.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
+from mjsearch.record import video_legend as legend
 from mjsearch.record.colors import ROBOT_RGB, probability_rgb
 from mjsearch.record.video_config import VideoConfig
-from mjsearch.record.video_state import ShownState
+from mjsearch.record.video_labels import FONT, LINE_GAP_PX, fit_label, measure
+from mjsearch.record.video_state import RegionLabel, ShownState
 
 ROBOT_MARKER_PX = 6
 """Radius of a robot's disc, px, when the robot's radius is not given (not to scale)."""
+TRAIL_OPACITY = 0.6
+"""How opaque the robots' trails are drawn."""
 
 _FLOOR = (236, 236, 236)
-_SEARCHED = (206, 214, 224)
 _WALL = (45, 45, 45)
-_MARKED = (140, 60, 160)
-_BG = (24, 24, 28)
+_BG = legend.BG
 _BOX = (30, 255, 60)
-_FONT = cv2.FONT_HERSHEY_SIMPLEX
+_FONT = FONT
 _AA = cv2.LINE_AA
 _LABEL_PX = 22  # camera label bar height
+_DARK_INK, _LIGHT_INK = (20, 20, 20), (250, 250, 250)
+
+
+def _ink(under: np.ndarray) -> tuple[int, int, int]:
+    """Text colour readable on the pixels ``under`` it: dark on light, light on dark."""
+    if under.size == 0:
+        return _DARK_INK
+    r, g, b = under.reshape(-1, 3).mean(axis=0)
+    return _DARK_INK if 0.299 * r + 0.587 * g + 0.114 * b > 150 else _LIGHT_INK
+
+
+def _lighter(rgb: tuple[int, int, int], f: float) -> tuple[int, int, int]:
+    return tuple(round(c + (255 - c) * f) for c in rgb)
+
+
+def _darker(rgb: tuple[int, int, int], f: float) -> tuple[int, int, int]:
+    return tuple(round(c * (1 - f)) for c in rgb)
 
 
 def _up16(n: int) -> int:
@@ -39,7 +58,8 @@ def _up16(n: int) -> int:
 
 @dataclass(frozen=True)
 class _Layout:
-    """Frame size and panels, px: the map at ``map_box`` (x, y, w, h), cameras at ``cam_x``."""
+    """Frame size and panels, px: the map at ``map_box`` (x, y, w, h), cameras at ``cam_x``,
+    the legend strip at the bottom."""
 
     height: int
     width: int
@@ -47,6 +67,7 @@ class _Layout:
     cam_x: int
     cam_w: int
     cam_h: int
+    legend: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -85,8 +106,9 @@ class FramePainter:
         self._map: _MapLayer | None = None
         self._map_version = -1
 
-    def render(self, t: float) -> np.ndarray:
-        """The ``(H, W, 3)`` uint8 RGB frame for sim time ``t`` (s) from the current state.
+    def render(self, t: float, *, final: bool = False) -> np.ndarray:
+        """The ``(H, W, 3)`` uint8 RGB frame for sim time ``t`` (s) from the current state;
+        ``final``: a held end frame (the caption says so).
 
         The frame size is fixed at the first frame (by the map's shape then)."""
         if self._layout is None:
@@ -100,11 +122,13 @@ class FramePainter:
         view = frame[my : my + mh, mx : mx + mw]
         view[:] = self._map.panel
         if self.state.occupancy is not None:
-            self._draw_paths_and_targets(view, self._map)
+            self._draw_trails_and_paths(view, self._map)
+            self._draw_targets(view, self._map)
             self._draw_robots(view, self._map)
         for k in range(self.state.n_robots):
             self._draw_camera(frame, k, lay)
-        self._draw_caption(frame, t)
+        self._draw_caption(frame, t, final)
+        frame[lay.height - len(lay.legend) :] = lay.legend
         return frame
 
     def _make_layout(self) -> _Layout:
@@ -117,9 +141,10 @@ class FramePainter:
         rows, cols = occ.shape if occ is not None else (1, 1)
         map_w = min(cfg.max_map_width_px, round(body_h * cols / rows))
         width = _up16(map_w + cam_w)
-        height = _up16(body_h + cfg.caption_px)
-        map_box = (0, cfg.caption_px, width - cam_w, height - cfg.caption_px)
-        return _Layout(height, width, map_box, width - cam_w, cam_w, cam_h)
+        strip = legend.legend_strip(width)
+        height = _up16(body_h + cfg.caption_px + len(strip))
+        map_box = (0, cfg.caption_px, width - cam_w, height - cfg.caption_px - len(strip))
+        return _Layout(height, width, map_box, width - cam_w, cam_w, cam_h, strip)
 
     def _map_layer(self, lay: _Layout) -> _MapLayer:
         s = self.state
@@ -137,16 +162,30 @@ class FramePainter:
             _map_cells(s), (fw, fh), interpolation=interp
         )
         layer = _MapLayer(panel, scale / s.resolution, ox, oy)
-        for text, lx, ly in s.region_labels:
-            lines = text.split("\n")
-            c = self._to_px(layer, np.array([lx, ly]))
-            y0 = round(float(c[1])) - 8 * (len(lines) - 1)
-            for i, line in enumerate(lines):
-                (tw, _), _ = cv2.getTextSize(line, _FONT, 0.45, 1)
-                org = (round(float(c[0])) - tw // 2, y0 + 16 * i + 4)
-                cv2.putText(panel, line, org, _FONT, 0.45, (250, 250, 250), 3, _AA)
-                cv2.putText(panel, line, org, _FONT, 0.45, (20, 20, 20), 1, _AA)
+        for label in s.region_labels:
+            self._draw_region_label(panel, layer, label)
         return layer
+
+    def label_box_px(self, layer: _MapLayer, label: RegionLabel) -> tuple[float, float]:
+        """Width and height (px) a region label must fit in: its box's, else the panel's."""
+        if label.box is None:
+            return float(layer.panel.shape[1]), float(layer.panel.shape[0])
+        x0, y0, x1, y1 = label.box
+        return (x1 - x0) * layer.ppm, (y1 - y0) * layer.ppm
+
+    def _draw_region_label(self, panel: np.ndarray, layer: _MapLayer, label: RegionLabel) -> None:
+        fit = fit_label(label.text, *self.label_box_px(layer, label))
+        if fit is None:
+            return
+        cx, cy = self._px(layer, (label.x, label.y))
+        _, _, ascent, line_h = measure(fit.lines, fit.scale)
+        x0 = min(max(cx - fit.width // 2, 0), panel.shape[1] - fit.width)
+        y0 = min(max(cy - fit.height // 2, 0), panel.shape[0] - fit.height)
+        ink = _ink(panel[y0 : y0 + fit.height, x0 : x0 + fit.width])
+        for i, line in enumerate(fit.lines):
+            (tw, _), _ = cv2.getTextSize(line, _FONT, fit.scale, 1)
+            org = (x0 + (fit.width - tw) // 2, y0 + i * (line_h + LINE_GAP_PX) + ascent)
+            cv2.putText(panel, line, org, _FONT, fit.scale, ink, 1, _AA)
 
     def _to_px(self, layer: _MapLayer, xy: np.ndarray) -> np.ndarray:
         """Panel pixels (x right, y down) of world ``(..., 2)`` xy, m."""
@@ -160,20 +199,25 @@ class FramePainter:
         c = self._to_px(layer, np.asarray(xy, float))
         return round(float(c[0])), round(float(c[1]))
 
-    def _draw_paths_and_targets(self, view: np.ndarray, layer: _MapLayer) -> None:
+    def _draw_trails_and_paths(self, view: np.ndarray, layer: _MapLayer) -> None:
+        trails = [(k, t) for k, t in enumerate(self.state.trails) if len(t) > 1]
+        if trails:  # half see-through, so the labels under them stay readable
+            drawn = view.copy()
+            for k, trail in trails:
+                pts = np.round(self._to_px(layer, np.array(trail))).astype(np.int32)
+                cv2.polylines(drawn, [pts], False, _darker(ROBOT_RGB[k % 8], 0.3), 1, _AA)
+            cv2.addWeighted(drawn, TRAIL_OPACITY, view, 1 - TRAIL_OPACITY, 0, dst=view)
         for k, path in enumerate(self.state.paths):
             if path is not None and len(path) > 1:
                 pts = np.round(self._to_px(layer, path)).astype(np.int32)
                 cv2.polylines(view, [pts], False, ROBOT_RGB[k % 8], 2, _AA)
+
+    def _draw_targets(self, view: np.ndarray, layer: _MapLayer) -> None:
         for m in self.state.targets:
             ci = self._px(layer, m.position[:2])
             r = max(4, round(float(m.radius) * layer.ppm * 1.6))
             rgb = tuple(int(round(float(v) * 255)) for v in m.rgba[:3])
-            if m.found:
-                cv2.circle(view, ci, r + 4, (40, 200, 60), 3, _AA)
-                cv2.circle(view, ci, r, rgb, -1, _AA)
-            else:
-                cv2.circle(view, ci, r, rgb, 2, _AA)
+            legend.draw_target(view, ci, r, rgb, m.found)
 
     def _draw_robots(self, view: np.ndarray, layer: _MapLayer) -> None:
         if self.state.poses is None:
@@ -182,15 +226,9 @@ class FramePainter:
         rr = ROBOT_MARKER_PX if radius is None else max(5, round(radius * layer.ppm))
         for k, (x, y, yaw) in enumerate(self.state.poses):
             ci = self._px(layer, (x, y))
-            tip = (
-                round(ci[0] + 1.6 * rr * math.cos(yaw)),
-                round(ci[1] - 1.6 * rr * math.sin(yaw)),
-            )
-            col = ROBOT_RGB[k % 8]
-            cv2.circle(view, ci, rr, col, -1, _AA)
-            cv2.circle(view, ci, rr, (255, 255, 255), 1, _AA)
-            cv2.line(view, ci, tip, (255, 255, 255), 2, _AA)
-            cv2.putText(view, str(k), (ci[0] + rr + 2, ci[1] - rr), _FONT, 0.5, col, 2, _AA)
+            free = self.state.robot_state(k) == "free"
+            legend.draw_robot(view, ci, rr, yaw, ROBOT_RGB[k % 8], free)
+            _tag(view, str(k), (ci[0] + rr + 2, ci[1] - rr), ROBOT_RGB[k % 8])
 
     def _camera_label(self, k: int) -> str:
         label = f"robot_{k}"
@@ -207,8 +245,8 @@ class FramePainter:
         x, cw, chh = lay.cam_x, lay.cam_w, lay.cam_h
         y = self.config.caption_px + k * (chh + _LABEL_PX)
         frame[y : y + _LABEL_PX, x : x + cw] = (40, 40, 46)
-        label = self._camera_label(k)
-        cv2.putText(frame, label, (x + 6, y + _LABEL_PX - 6), _FONT, 0.5, ROBOT_RGB[k % 8], 1, _AA)
+        label, ink = self._camera_label(k), _lighter(ROBOT_RGB[k % 8], 0.45)
+        cv2.putText(frame, label, (x + 6, y + _LABEL_PX - 6), _FONT, 0.5, ink, 1, _AA)
         view = frame[y + _LABEL_PX : y + _LABEL_PX + chh, x : x + cw]
         img = self.state.camera_rgb(k)
         if img is None:
@@ -223,9 +261,9 @@ class FramePainter:
             p0 = (round(x0 * sx), round(y0 * sy))
             p1 = (round(x1 * sx) - 1, round(y1 * sy) - 1)
             cv2.rectangle(view, p0, p1, _BOX, 2, _AA)
-            cv2.putText(view, lbl, (p0[0], max(p0[1] - 4, 12)), _FONT, 0.45, _BOX, 1, _AA)
+            _box_label(view, lbl, p0)
 
-    def _draw_caption(self, frame: np.ndarray, t: float) -> None:
+    def _draw_caption(self, frame: np.ndarray, t: float, final: bool) -> None:
         s = self.state
         found, total = s.state.get("targets_found"), s.state.get("targets_total")
         if found is None:
@@ -233,7 +271,7 @@ class FramePainter:
             total = len(s.targets)
         text = (
             f"t = {t:7.1f} s    {s.strategy or '?'}    targets found {found}/{total}"
-            f"    {self.config.speed:g}x"
+            f"    {self.config.speed:g}x" + ("    (end)" if final else "")
         )
         cap = self.config.caption_px
         frame[:cap] = (12, 12, 14)
@@ -252,7 +290,26 @@ def _map_cells(s: ShownState) -> np.ndarray:
         top = float(vals.max()) if vals.size and vals.max() > 0 else 1.0
         shaded = inside & (p > 0)
         img[shaded] = probability_rgb(p[shaded] / top)
-        img[inside & (p <= 0)] = _SEARCHED
+        img[inside & (p <= 0)] = legend.SEARCHED
     img[occ >= 100] = _WALL
-    img[(occ > 0) & (occ < 100)] = _MARKED
+    img[(occ > 0) & (occ < 100)] = legend.MARKED
     return img[::-1]
+
+
+def _tag(img: np.ndarray, text: str, org: tuple[int, int], rgb: tuple[int, int, int]) -> None:
+    """``text`` in white at ``org`` (its baseline's left end, px) on a box of ``rgb``."""
+    (tw, th), _ = cv2.getTextSize(text, _FONT, 0.4, 1)
+    x, y = org
+    cv2.rectangle(img, (x - 1, y - th - 1), (x + tw, y + 1), rgb, -1)
+    cv2.putText(img, text, (x, y), _FONT, 0.4, (255, 255, 255), 1, _AA)
+
+
+def _box_label(view: np.ndarray, text: str, p0: tuple[int, int]) -> None:
+    """A detection box's label, dark on the box colour, above its top-left corner ``p0``
+    (inside the box where there is no room above), kept inside the image."""
+    (tw, th), base = cv2.getTextSize(text, _FONT, 0.45, 1)
+    h, w = th + base + 4, tw + 6
+    x = min(max(p0[0], 0), max(view.shape[1] - w, 0))
+    y = p0[1] - h if p0[1] - h >= 0 else max(p0[1], 0)
+    view[y : y + h, x : x + w] = _BOX
+    cv2.putText(view, text, (x + 3, y + th + 2), _FONT, 0.45, (10, 10, 10), 1, _AA)

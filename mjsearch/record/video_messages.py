@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from mjsearch.record.plain_data import WORLD_FRAME, ImageBox, TargetMark, yaw_of
+from mjsearch.record.video_state import RegionLabel
 from mjsearch.record.video_writer import VideoWriter
 
 SHARED_TOPICS = (
@@ -84,13 +85,21 @@ def target_marks(scene: Mapping[str, Any]) -> list[TargetMark]:
     return marks
 
 
-def region_labels(scene: Mapping[str, Any]) -> list[tuple[str, float, float]]:
-    """``(text, x, y)`` of each region's label in a ``/scene/regions`` update (m)."""
+def _tile_box(cube: Mapping[str, Any]) -> tuple[float, float, float, float]:
+    p, size = cube["pose"]["position"], cube["size"]
+    hx, hy = 0.5 * size["x"], 0.5 * size["y"]
+    return (p["x"] - hx, p["y"] - hy, p["x"] + hx, p["y"] + hy)
+
+
+def region_labels(scene: Mapping[str, Any]) -> list[RegionLabel]:
+    """Each region's label in a ``/scene/regions`` update: text, place and its largest tile."""
     labels = []
     for e in scene["entities"]:
+        boxes = [_tile_box(c) for c in e.get("cubes") or []]
+        box = max(boxes, key=lambda b: (b[2] - b[0]) * (b[3] - b[1])) if boxes else None
         for tx in e["texts"][:1]:
             p = tx["pose"]["position"]
-            labels.append((tx["text"], p["x"], p["y"]))
+            labels.append(RegionLabel(tx["text"], p["x"], p["y"], box))
     return labels
 
 

@@ -6,6 +6,7 @@ Set from the recorded messages (:mod:`mjsearch.record.video_messages`) or direct
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -14,6 +15,29 @@ import cv2
 import numpy as np
 
 from mjsearch.record.plain_data import ImageBox, TargetMark
+
+TRAIL_STEP_M = 0.05
+"""A robot's trail gets a point once it is this far from the trail's last one, m."""
+
+Box = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class RegionLabel:
+    """A region's label: text (may hold newlines), where it goes and the box (xmin, ymin,
+    xmax, ymax) it must fit in, world m; no box: no limit."""
+
+    text: str
+    x: float
+    y: float
+    box: Box | None = None
+
+
+def _as_label(lb: RegionLabel | tuple) -> RegionLabel:
+    if isinstance(lb, RegionLabel):
+        return lb
+    box = tuple(float(v) for v in lb[3]) if len(lb) > 3 and lb[3] is not None else None
+    return RegionLabel(str(lb[0]), float(lb[1]), float(lb[2]), box)
 
 
 @dataclass
@@ -40,8 +64,9 @@ class ShownState:
         self.origin = (0.0, 0.0)
         self.resolution = 1.0
         self.probability: np.ndarray | None = None
-        self.region_labels: list[tuple[str, float, float]] = []
+        self.region_labels: list[RegionLabel] = []
         self.poses: np.ndarray | None = None
+        self.trails: list[list[tuple[float, float]]] = [[] for _ in range(self.n_robots)]
         self.paths: list[np.ndarray | None] = [None] * self.n_robots
         self.targets: list[TargetMark] = []
         self.state: Mapping[str, Any] = {}
@@ -60,14 +85,22 @@ class ShownState:
         self.probability = np.asarray(cells, dtype=np.float32)
         self.map_version += 1
 
-    def set_region_labels(self, labels: Sequence[tuple[str, float, float]]) -> None:
-        """Region labels ``(text, x, y)`` (world m; ``text`` may hold newlines)."""
-        self.region_labels = [(str(t), float(x), float(y)) for t, x, y in labels]
+    def set_region_labels(self, labels: Sequence[RegionLabel | tuple]) -> None:
+        """Region labels: :class:`RegionLabel` or ``(text, x, y[, box])`` (world m)."""
+        self.region_labels = [_as_label(lb) for lb in labels]
         self.map_version += 1
 
     def set_poses(self, poses: np.ndarray) -> None:
-        """``(N, 3)`` robot poses ``(x, y, yaw)``, m and rad."""
+        """``(N, 3)`` robot poses ``(x, y, yaw)``, m and rad; extends the robots' trails."""
         self.poses = np.asarray(poses, dtype=float).reshape(self.n_robots, 3)
+        for trail, (x, y, _) in zip(self.trails, self.poses, strict=True):
+            if not trail or math.dist(trail[-1], (x, y)) >= TRAIL_STEP_M:
+                trail.append((float(x), float(y)))
+
+    def robot_state(self, robot: int) -> str:
+        """Robot ``robot``'s state in the latest ``/search/state`` (free, busy, failed; "")."""
+        robots = self.state.get("robots") or []
+        return str(robots[robot].get("state", "")) if robot < len(robots) else ""
 
     def set_path(self, robot: int, points: np.ndarray) -> None:
         """Robot ``robot``'s planned path, ``(M, 2)`` world xy, m."""

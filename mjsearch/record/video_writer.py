@@ -1,9 +1,11 @@
 """The MP4 writer of the run video: a frame clock over a :class:`ShownState`, H.264 out.
 
 Timing: frame ``j`` shows the state at sim time ``t_j = j · speed / fps``, that is
-every update applied before :meth:`VideoWriter.advance` passed ``t_j``. The
-video ends at the latest time advanced to, so it lasts ``sim time / speed``
-(+ one frame). Output is H.264 in MP4, yuv420p, frame sides a multiple of 16.
+every update applied before :meth:`VideoWriter.advance` passed ``t_j``, for every
+``t_j`` before the latest time advanced to (the end time). Then the final state,
+every update applied, is held at the end time for ``hold_s`` video seconds, so the
+video lasts about ``sim time / speed + hold_s``. Output is H.264 in MP4, yuv420p,
+frame sides a multiple of 16.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 from mjsearch.record.plain_data import ImageBox, TargetMark
 from mjsearch.record.video_config import VideoConfig
 from mjsearch.record.video_frame import FramePainter
-from mjsearch.record.video_state import ShownState
+from mjsearch.record.video_state import RegionLabel, ShownState
 
 
 class VideoWriter:
@@ -75,7 +77,7 @@ class VideoWriter:
         """:meth:`ShownState.set_probability`."""
         self.shown.set_probability(cells)
 
-    def set_region_labels(self, labels: Sequence[tuple[str, float, float]]) -> None:
+    def set_region_labels(self, labels: Sequence[RegionLabel | tuple]) -> None:
         """:meth:`ShownState.set_region_labels`."""
         self.shown.set_region_labels(labels)
 
@@ -123,17 +125,31 @@ class VideoWriter:
         while self.next_frame_time < t:
             self._emit(self.next_frame_time)
 
-    def render_frame(self, t: float) -> np.ndarray:
-        """The ``(H, W, 3)`` uint8 RGB frame for sim time ``t`` (s) from the current state."""
-        return self.painter.render(t)
+    @property
+    def end_time(self) -> float:
+        """The latest sim time advanced to, s: the time the final frames show."""
+        return self._t_max
+
+    @property
+    def held_frames(self) -> int:
+        """How many final frames hold the end state: ``hold_s · fps``, at least 1."""
+        return max(1, round(self.config.hold_s * self.config.fps))
+
+    def render_frame(self, t: float, *, final: bool = False) -> np.ndarray:
+        """The ``(H, W, 3)`` uint8 RGB frame for sim time ``t`` (s) from the current state;
+        ``final``: one of the held end frames."""
+        return self.painter.render(t, final=final)
 
     def close(self) -> None:
-        """Write the frames up to the latest time advanced to and finish the file. Idempotent."""
+        """Write the frames before the end time, then the held end frames, and finish the
+        file. Apply every update first. Idempotent."""
         if self._closed:
             return
         try:
-            while self.next_frame_time <= self._t_max + 1e-9:
+            while self.next_frame_time < self._t_max - 1e-9:
                 self._emit(self.next_frame_time)
+            for _ in range(self.held_frames):
+                self._emit(self._t_max, final=True)
         finally:
             self._closed = True
             if self._gen is not None:
@@ -146,8 +162,8 @@ class VideoWriter:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def _emit(self, t: float) -> None:
-        frame = self.render_frame(t)
+    def _emit(self, t: float, final: bool = False) -> None:
+        frame = self.render_frame(t, final=final)
         if self._gen is None:
             self._gen = self._open_encoder(frame.shape[1], frame.shape[0])
         self._gen.send(frame)
@@ -165,7 +181,11 @@ class VideoWriter:
             codec="libx264",
             quality=None,
             macro_block_size=16,
-            output_params=["-crf", str(cfg.crf), "-preset", cfg.preset, "-movflags", "+faststart"],
+            # mbtree=0: a change in one frame does not alter the coding of earlier ones.
+            output_params=[
+                *("-crf", str(cfg.crf), "-preset", cfg.preset),
+                *("-x264-params", "mbtree=0", "-movflags", "+faststart"),
+            ],
         )
         gen.send(None)
         return gen

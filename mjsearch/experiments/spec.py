@@ -13,6 +13,10 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
     obstacles = [0]
     seeds = "0-34"                        # "A-B" (inclusive) or a list of integers
     max_time_s = 3600.0
+    failures = ["1@120"]                  # robot K stops for good at T s ("K@T"; every
+                                          # run of the grid; K below each `robots`)
+    map_update = "reset"                  # "reset" (eq. 3.3) or "bayes"
+    detection_prob = 1.0                  # P in (0, 1]: graph finds, bayes map
 
     [[strategies]]                        # one table per strategy of the grid
     label = "DPE exclusive"               # how reports name it (unique)
@@ -33,11 +37,12 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
     skip_blind_frames = true              # no frame drawn that could detect nothing
 
 The grid is worlds × strategies × robots × targets × prior variations ×
-obstacles × seeds. Defaults are ``RunConfig``'s, except that a batch records no
-MCAP and no video unless the file asks for them, and runs without the sidecar
-(on two cores a second process per run costs more than it gains; measured in
-the README). A bad file gets one ``ExperimentError`` line naming the file, the
-key and the rule.
+obstacles × seeds; ``failures`` (a list, yet no axis), ``map_update`` and
+``detection_prob`` hold for every run of the grid (``RunConfig``). Defaults are
+``RunConfig``'s, except that a batch records no MCAP and no video unless the file
+asks for them, and runs without the sidecar (on two cores a second process per run
+costs more than it gains; measured in the README). A bad file gets one
+``ExperimentError`` line naming the file, the key and the rule.
 """
 
 from __future__ import annotations
@@ -66,6 +71,9 @@ _TOP_KEYS = {
     "obstacles",
     "seeds",
     "max_time_s",
+    "failures",
+    "map_update",
+    "detection_prob",
     "strategies",
     "camera",
     "outputs",
@@ -225,8 +233,12 @@ def parse_experiment(text: str, source: str, folder: Path | None = None) -> Expe
     worlds = tuple(_world(w, folder) for w in _axis(data, "worlds", str, [defaults.world], source))
     strategies = _strategies(data.get("strategies"), source)
     base_fields: dict[str, Any] = {"sim": sim, **BATCH_DEFAULTS}
-    if "max_time_s" in data:
-        base_fields["max_time_s"] = data["max_time_s"]
+    for key in ("max_time_s", "failures", "map_update", "detection_prob"):
+        if key in data:
+            base_fields[key] = data[key]
+    robots = _axis(data, "robots", int, [defaults.robots], source)
+    if "failures" in data:  # checked against the largest team here, each team in runs()
+        base_fields["robots"] = max(robots)
     base_fields.update(_table(data, "camera", _CAMERA_KEYS, source))
     base_fields.update(_table(data, "outputs", {k: k for k in _OUTPUT_KEYS}, source))
     try:
@@ -241,7 +253,7 @@ def parse_experiment(text: str, source: str, folder: Path | None = None) -> Expe
         sim=sim,
         worlds=worlds,
         strategies=strategies,
-        robots=_axis(data, "robots", int, [defaults.robots], source),
+        robots=robots,
         targets=_axis(data, "targets", int, [defaults.targets], source),
         prior_variations=tuple(
             float(v)

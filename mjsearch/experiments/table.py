@@ -22,7 +22,10 @@ Columns, in order (``COLUMNS``):
   git commit, ``+dirty`` when the tree had changes), ``error`` (the message of a
   run that raised, else empty).
 - ``config``: the complete configuration as the JSON that ``mjsearch run
-  --config`` takes.
+  --config`` takes (``RunConfig.to_dict``: the newer fields of
+  ``KEY_OMITS_AT_DEFAULT``, robot failures, the map update and the detection
+  probability, only where they differ from their defaults; they have no column
+  of their own, so the header stays that of the committed tables).
 
 Booleans are written ``true``/``false``, missing values as empty cells, floats
 with ``repr`` (so a row's search time is exact). :func:`read_rows` gives them
@@ -90,7 +93,9 @@ _BOOL = {"sidecar", "skip_blind_frames", "record", "video", "all_found", "timed_
 
 def run_key(config: RunConfig) -> str:
     """A stable 16-hex-digit hash of the configuration without its result-neutral
-    options (``RESULT_NEUTRAL``: a run with or without the sidecar is the same run)."""
+    options (``RESULT_NEUTRAL``: a run with or without the sidecar is the same run).
+    The fields of ``KEY_OMITS_AT_DEFAULT`` count only away from their defaults
+    (``RunConfig.to_dict``), so the keys of earlier runs stay as they were."""
     data = {k: v for k, v in config.to_dict().items() if k not in RESULT_NEUTRAL}
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -8,7 +8,17 @@ region ``i`` (eq. 3.3)::
 
 Finding a target does not change the map. When every region has been covered
 and targets remain (missed detections), the map is reset to the prior
-(event ``map_reset``, design/SEARCH_SPEC.md). Pure NumPy.
+(event ``map_reset``, design/SEARCH_SPEC.md): the ``"reset"`` update.
+
+The ``"bayes"`` update (beyond the paper) takes the detection probability ``P``
+(0 < P ≤ 1) of one coverage into account: a covered region keeps what a coverage
+that found nothing leaves of it, and the others are renormalised by the same
+denominator, so the map still sums to 1::
+
+    p_i ← p_i (1 − P) / (1 − p_i P);   p_j ← p_j / (1 − p_i P)   for j ≠ i
+
+With ``P = 1`` it is eq. 3.3; then, as with ``"reset"``, a map with nothing left
+is reset to the prior. Pure NumPy.
 """
 
 from __future__ import annotations
@@ -18,6 +28,17 @@ from numpy.typing import ArrayLike
 
 PROB_TOL = 1e-6
 """Tolerance on ``Σ p_j = 1`` (SEARCH_SPEC, WORLD_FORMAT)."""
+MAP_UPDATES = ("reset", "bayes")
+"""Map updates after a coverage: eq. 3.3 with a reset to the prior, or Bayes' rule."""
+
+
+def check_detection_prob(value: float) -> float:
+    """``value`` as a float if it is a detection probability (0 < P ≤ 1), else ValueError."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"detection_prob must be a number in (0, 1], got {value!r}")
+    if not 0.0 < value <= 1.0:  # NaN fails too
+        raise ValueError(f"detection_prob must be in (0, 1], got {value!r}")
+    return float(value)
 
 
 def check_distribution(p: ArrayLike, *, name: str = "prior", size: int | None = None) -> np.ndarray:
@@ -83,10 +104,42 @@ def after_coverage(p: ArrayLike, region: int) -> np.ndarray:
     return out
 
 
-class ProbabilityMap:
-    """The search's current map ``p`` over regions, starting at the prior ``p̃``."""
+def after_search(p: ArrayLike, region: int, detection_prob: float = 1.0) -> np.ndarray:
+    """The map after a coverage of ``region`` that found nothing, by Bayes' rule, when
+    a coverage detects a target there with probability ``detection_prob`` (``P``)::
 
-    def __init__(self, prior: ArrayLike) -> None:
+        p_i ← p_i (1 − P) / (1 − p_i P);   p_j ← p_j / (1 − p_i P)
+
+    The denominator is computed as the sum of the updated entries (``1 − p_i P`` for
+    a normalised map), so the result sums to 1; with ``P = 1`` the operations, and
+    the result bit for bit, are :func:`after_coverage`'s (all zeros when nothing
+    else is unsearched). Returns a new array.
+    """
+    keep = 1.0 - check_detection_prob(detection_prob)
+    out = np.array(p, dtype=float)
+    if out.ndim != 1 or not 0 <= region < out.shape[0]:
+        raise ValueError(f"region {region} is not an index of a map with shape {out.shape}")
+    out[region] *= keep
+    rest = out.sum()
+    if rest > 0.0:
+        out /= rest
+    return out
+
+
+class ProbabilityMap:
+    """The search's current map ``p`` over regions, starting at the prior ``p̃``.
+
+    ``update`` is ``"reset"`` (eq. 3.3) or ``"bayes"`` (:func:`after_search` with
+    ``detection_prob``); either resets to the prior when nothing is left.
+    """
+
+    def __init__(
+        self, prior: ArrayLike, *, update: str = "reset", detection_prob: float = 1.0
+    ) -> None:
+        if update not in MAP_UPDATES:
+            raise ValueError(f"map update must be one of {MAP_UPDATES}, got {update!r}")
+        self.update = update
+        self.detection_prob = check_detection_prob(detection_prob)
         self._prior = validate_prior(prior)
         self._p = self._prior.copy()
         self._view = self._p.view()
@@ -112,12 +165,16 @@ class ProbabilityMap:
         return self._p > 0.0
 
     def mark_covered(self, region: int, *, targets_remain: bool = True) -> bool:
-        """Apply eq. 3.3 for ``region``; reset to the prior if nothing is left.
+        """Apply the map's update for ``region`` (eq. 3.3, or Bayes' rule); reset to
+        the prior if nothing is left.
 
         Returns True when the map was reset (every region covered while targets
         remain): the caller records the ``map_reset`` event.
         """
-        self._p[:] = after_coverage(self._p, region)
+        if self.update == "bayes":
+            self._p[:] = after_search(self._p, region, self.detection_prob)
+        else:
+            self._p[:] = after_coverage(self._p, region)
         if targets_remain and not np.any(self._p > 0.0):
             self.reset()
             return True

@@ -1,0 +1,1 @@
+"""Bundled optimality-gap experiment files (``mjsearch experiment gap NAME``)."""

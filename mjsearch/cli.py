@@ -69,11 +69,27 @@ def non_negative_float(text: str) -> float:
     return value
 
 
+def number(text: str) -> float:
+    """argparse type: a float (its range is the configuration's to check)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
 def positive_float(text: str) -> float:
     """argparse type: a finite float > 0."""
     value = non_negative_float(text)
     if value <= 0:
         raise argparse.ArgumentTypeError(f"{value} must be > 0")
+    return value
+
+
+def port_number(text: str) -> int:
+    """argparse type: a TCP port, 1–65535."""
+    value = _integer(text, 1, "a TCP port, 1–65535")
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f"{value} must be a TCP port, 1–65535")
     return value
 
 
@@ -223,6 +239,9 @@ _RUN_FIELDS = {
     "record": "record",
     "sidecar": "sidecar",
     "skip_blind_frames": "skip_blind_frames",
+    "fail": "failures",
+    "map_update": "map_update",
+    "detection_prob": "detection_prob",
 }
 
 
@@ -281,6 +300,7 @@ def _run(args: argparse.Namespace) -> int:
     from mjsearch.world.semantics import load_world
 
     config = run_config_from_args(args)
+    live = _live_view(args, config)
     _warn(load_world(config.world).lookalike_warnings())
     out = args.out or _default_out(config)
     if config.sim == "graph":
@@ -290,14 +310,70 @@ def _run(args: argparse.Namespace) -> int:
         print(f"wrote {path}")
         return 130 if result["outcome"] == "interrupted" else 0
     from mjsearch.gl import check_gl
-    from mjsearch.sim.full_run import run_full
 
     check_gl()
-    result = run_full(config, out, progress=True)
+    result = _run_full(config, out, live)
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
     print(f"wrote {out}/ ({files})")
     return 130 if result["outcome"] == "interrupted" else 0
+
+
+def _run_full(config, out: Path, live) -> dict:
+    """``run_full`` with its progress on stderr; a live server that cannot start (its port
+    taken since :func:`_live_view` checked it) is a ``UserError``."""
+    from mjsearch.sim.full_run import run_full
+
+    if live is None:
+        return run_full(config, out, progress=True)
+    from mjsearch.record.live import LiveServerError
+
+    print(
+        f"mjsearch: live view at {live.url} once the run has started, {live.speed:g}x real "
+        "time (Foxglove: Open connection → Foxglove WebSocket)",
+        file=sys.stderr,
+    )
+    try:
+        return run_full(config, out, progress=True, live=live)
+    except LiveServerError as exc:
+        raise UserError(str(exc)) from None
+
+
+_LIVE_OPTIONS = ("live_port", "live_speed", "live_host")
+"""The ``--live-…`` options (argparse dests) that need ``--live``."""
+
+
+def _live_view(args: argparse.Namespace, config):
+    """The ``LiveView`` of ``--live`` (None without it), after its checks; a host other
+    than loopback is warned about on stderr.
+
+    Raises:
+        UserError: a live option without ``--live``, ``--live`` on a graph run or
+            without the recording, or the port in use (one line).
+    """
+    if not args.live:
+        given = [dest for dest in _LIVE_OPTIONS if getattr(args, dest) is not None]
+        if given:
+            raise UserError(f"--{given[0].replace('_', '-')} needs --live")
+        return None
+    if config.sim != "full":
+        raise UserError("--live serves a full run; the graph simulator has nothing to show")
+    if not config.record:
+        raise UserError("--live serves the recording as it is written; drop --no-record")
+    from mjsearch.record import live as live_view
+
+    live = live_view.LiveView(
+        host=live_view.LOOPBACK if args.live_host is None else args.live_host,
+        port=live_view.DEFAULT_PORT if args.live_port is None else args.live_port,
+        speed=1.0 if args.live_speed is None else args.live_speed,
+    )
+    try:
+        live_view.check_available(live)  # now, not after seconds of start-up
+    except live_view.LiveServerError as exc:
+        raise UserError(str(exc)) from None
+    if live.on_network:
+        _warn([f"--live-host {live.host}: the run is visible on the network at {live.url}"])
+    return live
 
 
 def _run_graph_interruptible(config) -> dict:
@@ -369,6 +445,24 @@ def _experiment_run(args: argparse.Namespace) -> int:
         print("mjsearch: interrupted; run the same command again to resume", file=sys.stderr)
         return 130
     return 1 if summary.errors else 0
+
+
+def _experiment_gap(args: argparse.Namespace) -> int:
+    from mjsearch.experiments.gap import gap_percent, load_gap_experiment, run_gap
+    from mjsearch.paths import logs_dir
+
+    experiment = load_gap_experiment(args.experiment)
+    out = args.out or logs_dir() / "experiments" / experiment.name
+    for row in run_gap(experiment, out):
+        opt = row["optimum_s"]
+        gaps = ", ".join(
+            f"{k} {row[k]:.1f} s ({gap_percent(row[k], opt):+.1f} %)"
+            for k in row
+            if k not in ("world", "regions", "targets", "optimum_s", "compute_s")
+        )
+        print(f"{row['world']} (J = {row['regions']}): optimum {opt:.1f} s; {gaps}")
+    print(f"wrote {out / 'report.md'}")
+    return 0
 
 
 def _experiment_report(args: argparse.Namespace) -> int:
@@ -462,6 +556,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     build.set_defaults(func=_world_build)
     from mjsearch.planning.dpe import COORDINATIONS
+    from mjsearch.planning.probability import MAP_UPDATES
     from mjsearch.sim.config import RunConfig
 
     d = RunConfig()  # the one source of every default
@@ -530,6 +625,25 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"sim-time limit, s (then the run is timed out; default {d.max_time_s:g})",
     )
     run.add_argument(
+        "--fail",
+        action="append",
+        metavar="K@T",
+        help="robot K stops for good at sim time T, s (repeat, or K@T,K@T; default none)",
+    )
+    run.add_argument(
+        "--map-update",
+        choices=MAP_UPDATES,
+        help="after a coverage: reset (eq. 3.3, back to the prior once all is covered) or "
+        f"bayes (the region keeps p(1-P)/(1-pP)) (default {d.map_update})",
+    )
+    run.add_argument(
+        "--detection-prob",
+        type=number,
+        metavar="P",
+        help="chance in (0, 1] that a coverage finds a target in its region: drawn on the "
+        f"graph simulator, used by the bayes map (default {d.detection_prob:g})",
+    )
+    run.add_argument(
         "--out",
         type=Path,
         help="output folder (default ./logs/<time>_<world>_... under the current folder)",
@@ -575,6 +689,28 @@ def build_parser() -> argparse.ArgumentParser:
         action=argparse.BooleanOptionalAction,
         help="draw no camera frame whose view meets no target-like surface, while "
         "nothing records frames (default on; same result either way)",
+    )
+    live = run.add_argument_group("live view (--sim full, recording on; not in the config)")
+    live.add_argument(
+        "--live",
+        action="store_true",
+        help="serve the run over the Foxglove WebSocket protocol while it runs, paced to "
+        "--live-speed (connect Foxglove to ws://localhost:PORT)",
+    )
+    live.add_argument(
+        "--live-port", type=port_number, metavar="PORT", help="TCP port (default 8765)"
+    )
+    live.add_argument(
+        "--live-speed",
+        type=positive_float,
+        metavar="S",
+        help="sim time runs at most S times as fast as wall time (default 1)",
+    )
+    live.add_argument(
+        "--live-host",
+        metavar="HOST",
+        help="address to serve on (default 127.0.0.1, this machine only; another "
+        "makes the run visible on the network)",
     )
     run.set_defaults(func=_run)
 
@@ -623,6 +759,12 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("dirs", type=Path, nargs="+", metavar="DIR", help="batch folders")
     report.add_argument("-o", "--output", type=Path, help="folder for the report (default DIR)")
     report.set_defaults(func=_experiment_report)
+    gap = exp_sub.add_parser(
+        "gap", help="exact optimum against the strategies on small worlds (J ≤ 8)"
+    )
+    gap.add_argument("experiment", help="bundled gap experiment (optimality_gap) or TOML path")
+    gap.add_argument("--out", type=Path, help="output folder (default ./logs/experiments/<name>/)")
+    gap.set_defaults(func=_experiment_gap)
 
     video = sub.add_parser("video", help="render the run video from a recorded MCAP alone")
     video.add_argument("mcap", type=Path, help="run.mcap of a full run")

@@ -4,7 +4,9 @@ A ``RunConfig`` holds every option that can change a run or what it writes, and
 nothing else: ``result.json`` and the MCAP metadata record it whole
 (:meth:`RunConfig.to_dict`), and :meth:`RunConfig.from_dict` reads it back, so
 ``mjsearch run --config result.json`` repeats a run exactly. The command line
-takes its defaults from here, so the two never disagree.
+takes its defaults from here, so the two never disagree. Fields added after the
+committed result tables (``KEY_OMITS_AT_DEFAULT``) are left out of the record while
+at their defaults, so every earlier configuration keeps its record and run key.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from mjsearch.planning.dpe import check_horizon
+from mjsearch.planning.probability import MAP_UPDATES, check_detection_prob
 from mjsearch.planning.strategies import StrategyConfig
 
 if TYPE_CHECKING:
@@ -25,6 +28,15 @@ SIMULATORS = ("graph", "full")
 RESULT_NEUTRAL = ("sidecar", "skip_blind_frames")
 """Options that change how fast a run goes, never its result (tests hold them to it):
 a batch's run key leaves them out."""
+
+KEY_OMITS_AT_DEFAULT: dict[str, Any] = {
+    "failures": (),
+    "map_update": "reset",
+    "detection_prob": 1.0,
+}
+"""Fields newer than the committed ``runs.csv`` tables, and their defaults: while a field
+has its default, :meth:`RunConfig.to_dict` (so ``result.json``, a table's ``config``
+column and the run key) leaves it out, as before the field existed."""
 
 
 class ConfigError(ValueError):
@@ -58,6 +70,14 @@ class RunConfig:
         record: write ``run.mcap`` (full run).
         video: write ``video.mp4`` (full run).
         video_speed: video speed-up over sim time (full run).
+        failures: ``(robot, time_s)`` pairs: robot ``k`` stops for good at sim time
+            ``time_s`` (s ≥ 0; a full run at its first control tick from then on).
+            Given as pairs or ``"K@T"`` strings (``"K@T,K@T"`` too); kept sorted.
+        map_update: ``"reset"`` (eq. 3.3, reset to the prior when all is covered) or
+            ``"bayes"`` (a covered region keeps ``p_i (1 − P) / (1 − p_i P)``).
+        detection_prob: ``P`` in (0, 1], the chance that one coverage of a target's
+            region finds it: the graph simulator draws it, the ``bayes`` map uses it
+            (a full run's camera decides what it finds).
     """
 
     world: str = "office_25"
@@ -77,6 +97,9 @@ class RunConfig:
     record: bool = True
     video: bool = True
     video_speed: float = 10.0
+    failures: tuple[tuple[int, float], ...] = ()
+    map_update: str = "reset"
+    detection_prob: float = 1.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, str) or not self.world:
@@ -104,10 +127,26 @@ class RunConfig:
         for name in ("max_time_s", "camera_hz", "video_speed"):
             if not _number(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
+        object.__setattr__(self, "failures", parse_failures(self.failures, self.robots))
+        if self.map_update not in MAP_UPDATES:
+            raise ConfigError(
+                f"map_update (--map-update) must be one of {MAP_UPDATES}, got {self.map_update!r}"
+            )
+        try:
+            p = check_detection_prob(self.detection_prob)
+        except ValueError as exc:
+            raise ConfigError(f"{exc} (--detection-prob)") from None
+        object.__setattr__(self, "detection_prob", p)
 
     def to_dict(self) -> dict:
-        """JSON-ready, every option included (what :meth:`from_dict` reads)."""
-        return dataclasses.asdict(self)
+        """JSON-ready, every option included (what :meth:`from_dict` reads), except the
+        fields of ``KEY_OMITS_AT_DEFAULT`` while they have their default value."""
+        data = dataclasses.asdict(self)
+        data["failures"] = [[k, t] for k, t in self.failures]
+        for name, default in KEY_OMITS_AT_DEFAULT.items():
+            if getattr(self, name) == default:
+                del data[name]
+        return data
 
     def check_world(self, n_regions: int) -> None:
         """Refuse what a world of ``n_regions`` regions cannot hold (before the run).
@@ -156,6 +195,53 @@ class RunConfig:
             except ValueError as exc:
                 raise ConfigError(f"strategy: {exc}") from None
         return cls(**values)
+
+
+def parse_failures(value: Any, robots: int) -> tuple[tuple[int, float], ...]:
+    """Robot failures as sorted ``(robot, time_s)`` pairs, from pairs or ``"K@T"``
+    strings (a string may hold several, comma-separated), for a team of ``robots``.
+
+    Raises:
+        ConfigError: not K@T, ``K`` not a robot of the team, ``T`` (s) negative or not
+            finite, or a robot failing twice.
+    """
+    where = "failures (--fail K@T)"
+    items = [value] if isinstance(value, str) else value
+    if not isinstance(items, list | tuple):
+        raise ConfigError(f"{where}: give a list of K@T, got {value!r}")
+    pairs: list[tuple[Any, Any]] = []
+    for item in items:
+        if isinstance(item, str):
+            for part in (p.strip() for p in item.split(",")):
+                robot, sep, when = part.partition("@")
+                if not sep:
+                    raise ConfigError(f"{where}: {part!r} is not K@T (robot index @ time, s)")
+                try:
+                    pairs.append((int(robot), float(when)))
+                except ValueError:
+                    raise ConfigError(
+                        f"{where}: {part!r} is not K@T (robot index @ time, s)"
+                    ) from None
+        elif isinstance(item, list | tuple) and len(item) == 2:
+            pairs.append((item[0], item[1]))
+        else:
+            raise ConfigError(f"{where}: {item!r} is not K@T or a [robot, time_s] pair")
+    out: dict[int, float] = {}
+    for robot, when in pairs:
+        if isinstance(robot, bool) or not isinstance(robot, int) or not 0 <= robot < robots:
+            raise ConfigError(
+                f"{where}: robot {robot!r} is not one of the team's {robots} (0 … {robots - 1})"
+            )
+        if (
+            isinstance(when, bool)
+            or not isinstance(when, int | float)
+            or not (math.isfinite(when) and when >= 0)
+        ):
+            raise ConfigError(f"{where}: time {when!r} s must be a finite number ≥ 0")
+        if robot in out:
+            raise ConfigError(f"{where}: robot {robot} fails twice")
+        out[robot] = float(when)
+    return tuple(sorted(out.items()))
 
 
 def _integer(config: RunConfig, name: str, low: int, high: float = math.inf) -> None:

@@ -6,7 +6,8 @@ time: a simulator (the graph simulator, or a MuJoCo episode) advances to its
 next event and hands it in::
 
     coord = Coordinator(strategy=..., prior=p̃, cover=t_c, inter=t_nm,
-                        n_robots=N, n_targets=G, rng=rng, time_limit=T)
+                        n_robots=N, n_targets=G, rng=rng, time_limit=T,
+                        map_update="reset", detection_prob=1.0)
     changed = coord.handle(Event(EventKind.START, 0.0), travel)
     ...
     changed = coord.handle(Event(EventKind.ENTERED, t, robot=0, region=4), travel)
@@ -20,11 +21,11 @@ counting a robot whose decision the event itself ended (it finished covering,
 or its entry was refused) as changed even if it picks the same region again;
 ``decision(robot)`` and ``state(robot)`` give the full picture.
 
-Per event: apply it (state change, map update 3.3, map reset), then the free
-robots decide in robot index order, each seeing the decisions already made in
-this event (``D(k)``). A robot enters a region only if no other robot is
-covering it (an entry into a covered region is refused and the robot
-re-decides), so two robots never cover one region at once.
+Per event: apply it (state change, map update 3.3 or its Bayes form, map reset;
+``ProbabilityMap``), then the free robots decide in robot index order, each seeing
+the decisions already made in this event (``D(k)``). A robot enters a region only
+if no other robot is covering it (an entry into a covered region is refused and
+the robot re-decides), so two robots never cover one region at once.
 """
 
 from __future__ import annotations
@@ -99,9 +100,11 @@ class Coordinator:
         n_targets: int,
         rng: np.random.Generator,
         time_limit: float = math.inf,
+        map_update: str = "reset",
+        detection_prob: float = 1.0,
     ) -> None:
         self.strategy = strategy
-        self.map = ProbabilityMap(prior)
+        self.map = ProbabilityMap(prior, update=map_update, detection_prob=detection_prob)
         j = self.map.n_regions
         self._cover = np.array(cover, dtype=float)
         self._inter = np.array(inter, dtype=float)

@@ -17,6 +17,13 @@ physics and navigation: in a second process by default (the sidecar,
 ``sim/sensing.py``, which also holds the recorder), or in this one
 (``RunConfig(sidecar=False)``); both give the same run.
 
+Failures: a robot of ``config.failures`` fails at the first control tick at or after
+its time (as one stuck ``MAX_STUCK`` times does): its navigator stops, its wheels are
+set to zero and stay so, its camera takes no more frames (those in flight are
+dropped), and the coordinator is told (``ROBOT_FAILED``: its decision is released,
+a coverage in progress is not counted). Its body stays where it stopped, an obstacle
+to the others.
+
 Finds: the robots' eyes (cameras, confirmers, the referee of confirmed colours,
 false finds) are ``sim/lookout.py``; touches ``sim/touches.py``; the team's
 travel times ``sim/team_travel.py``. Collisions are counted at every physics step.
@@ -235,7 +242,10 @@ class Episode:
             n_targets=len(self.targets),
             rng=self.rng,
             time_limit=config.max_time_s,
+            map_update=config.map_update,
+            detection_prob=config.detection_prob,
         )
+        self._due_failures = list(config.failures)  # (robot, time_s), not yet applied
 
     # ------------------------------------------------------------------ helpers
     def _event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
@@ -289,6 +299,20 @@ class Episode:
                 if self.tasks[k].phase is TaskPhase.TRAVEL and not self.navigators[k].busy:
                     self.navigators[k].go_to(*self.search.tables.plans[task.region].entry)
 
+    def _fail_due(self, t: float) -> None:
+        """Fail every robot whose ``config.failures`` time has come by ``t`` (s): stop
+        its navigator and wheels for good, then tell the coordinator."""
+        due = [(k, when) for k, when in self._due_failures if t + 1e-9 >= when]
+        for k, when in due:
+            self._due_failures.remove((k, when))
+            if self.coordinator.state(k) is RobotState.FAILED or self.coordinator.done:
+                continue
+            navigator = self.navigators[k]
+            navigator.stop()
+            self.data.ctrl[navigator.actuators] = 0.0  # no more update() ramps it down
+            self.tasks[k] = RobotTask()
+            self._event(EventKind.ROBOT_FAILED, k)
+
     def _shoot(self) -> None:
         """Every working robot's camera frame, now (read at the next camera tick)."""
         self.lookout.shoot(
@@ -339,6 +363,10 @@ class Episode:
             if t >= self.config.max_time_s:
                 self.coordinator.end(t, "timed_out")
                 break
+            if self._due_failures:
+                self._fail_due(t)
+                if self.coordinator.done:  # every robot has failed
+                    break
             snapshot = Snapshot(time=t)
             for k, navigator in enumerate(self.navigators):
                 if self.coordinator.state(k) is RobotState.FAILED:

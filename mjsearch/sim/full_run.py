@@ -4,6 +4,11 @@ Ctrl-C and SIGTERM stop the episode at the next control tick (during start-up:
 where it is); the recorder and the video are closed and ``result.json`` is
 written with outcome ``interrupted`` and the ``stage`` reached, so nothing
 already recorded is lost.
+
+A live run (``LiveView``) is served over the Foxglove WebSocket protocol by the
+recorder's process and paced at ``speed`` times real time by this one: a
+:class:`~mjsearch.record.live.Pacer` observer sleeps after each control tick until
+its sim time is due. Sleeping is all it does, so the result is the same run's.
 """
 
 from __future__ import annotations
@@ -11,31 +16,52 @@ from __future__ import annotations
 import contextlib
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mjsearch.signals import StopRequest
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.episode import Episode
+from mjsearch.sim.episode import Episode, Snapshot
 from mjsearch.sim.result import Startup, build_result, interrupted_result, write_result
 
+if TYPE_CHECKING:  # mjsearch.record is imported only where a run records
+    from mjsearch.record.live import LiveView
 
-def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dict:
+
+def run_full(
+    config: RunConfig, out_dir: Path, *, progress: bool = False, live: LiveView | None = None
+) -> dict:
     """Run one full episode of ``config`` and write its outputs (``config.record``,
     ``config.video``) into ``out_dir``; returns the result. ``progress`` shows the
-    run's progress on stderr (``_Progress``).
+    run's progress on stderr (``_Progress``). ``live`` serves the run while it is
+    recorded (``config.record`` needed) and paces it (module docstring); the result
+    differs from the run's without it only in its wall-clock fields.
 
     Ctrl-C or SIGTERM during start-up (world, model, maps, cameras, outputs: seconds)
     stops it where it is: what was opened is closed, and ``result.json`` says
     ``interrupted`` with the ``stage`` reached. During the search they stop the
     episode at its next control tick (``stage = "searching"``).
+
+    Raises:
+        LiveServerError: ``live``'s port is in use (checked first, then again when the
+            server starts; no output folder is left either way).
     """
+    if live is not None:
+        if not config.record:
+            raise ValueError("run_full: a live view needs the recording (config.record)")
+        from mjsearch.record.live import check_available
+
+        check_available(live)  # before seconds of start-up
     start = time.perf_counter()
     startup = Startup()
     with StopRequest(interrupting=True) as stop, contextlib.ExitStack() as stack:
         try:
             episode = stack.enter_context(Episode(config, startup))
             startup.stage = "opening the outputs"
-            observers, bar = _open_outputs(episode, out_dir, stack, progress)
+            observers, bar = _open_outputs(episode, out_dir, stack, progress, live)
+            if live is not None:
+                observers.append(_pacing(episode, live.speed, lambda: stop.requested))
             stop.interrupting = False
         except KeyboardInterrupt:
             stop.interrupting = False
@@ -73,26 +99,57 @@ def run_full(config: RunConfig, out_dir: Path, *, progress: bool = False) -> dic
 
 
 def _open_outputs(
-    episode: Episode, out_dir: Path, stack: contextlib.ExitStack, progress: bool
+    episode: Episode,
+    out_dir: Path,
+    stack: contextlib.ExitStack,
+    progress: bool,
+    live: LiveView | None,
 ) -> tuple[list, _Progress]:
-    """The run's folder with its ``world.xml``, the recording (MCAP, video) as observers
-    and the progress bar, each entered on ``stack``."""
+    """The run's folder with its ``world.xml``, the recording (MCAP, video; served with
+    ``live``) as observers and the progress bar, each entered on ``stack``. A live server
+    that cannot start removes the folder again if this call made it."""
     config = episode.config
+    fresh = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)  # only once the run can start
     (out_dir / "world.xml").write_text(episode.spec.to_xml())
     observers = []
     if config.record or config.video:
+        from mjsearch.record.live import LiveServerError
         from mjsearch.sim.recording import EpisodeRecording
 
-        recording = EpisodeRecording(
-            episode,
-            out_dir / "run.mcap" if config.record else None,
-            out_dir / "video.mp4" if config.video else None,
-            speed=config.video_speed,
-        )
+        try:
+            recording = EpisodeRecording(
+                episode,
+                out_dir / "run.mcap" if config.record else None,
+                out_dir / "video.mp4" if config.video else None,
+                speed=config.video_speed,
+                live=live,
+            )
+        except LiveServerError:
+            if fresh:
+                _remove_folder(out_dir)
+            raise
         observers.append(stack.enter_context(recording))
     bar = _Progress(config, len(episode.world.regions), enabled=progress)
     return observers, stack.enter_context(bar)
+
+
+def _remove_folder(out_dir: Path) -> None:
+    """Remove the ``world.xml`` that :func:`_open_outputs` wrote and ``out_dir``, if empty."""
+    with contextlib.suppress(OSError):
+        (out_dir / "world.xml").unlink()
+        out_dir.rmdir()
+
+
+def _pacing(
+    episode: Episode, speed: float, should_stop: Callable[[], bool]
+) -> Callable[[Snapshot], None]:
+    """An observer that holds ``episode`` back to ``speed`` × real time from now (sim
+    time 0): after each control tick it sleeps until the tick's end is due."""
+    from mjsearch.record.live import Pacer
+
+    pacer = Pacer(speed, should_stop)
+    return lambda _snapshot: pacer.wait(float(episode.data.time))
 
 
 def _extra(episode: Episode) -> dict:

@@ -29,7 +29,13 @@ left, ``base`` being its row there); with ``entry_travel`` (``EE[n, m]``, s from
 ``g``'s entry, then to ``m``). When it changes course the row at that moment is its
 new ``base``; the second bound keeps a robot that re-decides at every event (DPE)
 from piling up ``e`` at each change. Without ``entry_travel`` only the first bound.
-Perfect detection.
+
+Detection: perfect by default. With ``detection_prob`` ``P < 1``, when a robot starts
+covering a region it draws from the run's generator one uniform per target of the
+region not yet found (target order), and finds those under ``P`` at their moments; a
+missed target can be found on a later coverage of its region. With ``P = 1`` nothing
+is drawn, so such a run is the run without the option, bit for bit. A robot fails at
+its ``failures`` time for good: its coverage in progress is aborted (no finds).
 
 **Obstacles unknown to the robots** (optional, a ``Terrain``): the robots decide on
 the ``TimeModel`` (the prior map), each robot's own travel rows come from its own
@@ -63,7 +69,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
-from mjsearch.planning.probability import validate_prior
+from mjsearch.planning.probability import check_detection_prob, validate_prior
 from mjsearch.planning.strategies import StrategyConfig, make_strategy
 from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
 from mjsearch.sim.targets import TARGET_CLEARANCE_M, Target, sample_targets
@@ -302,6 +308,8 @@ def run_episode(
     min_separation: float = TARGET_CLEARANCE_M,
     targets: Sequence[Target] | None = None,
     terrain: Callable[[np.random.Generator, list[Target]], Terrain] | None = None,
+    map_update: str = "reset",
+    detection_prob: float = 1.0,
 ) -> EpisodeResult:
     """Simulate one search on ``model`` with ``model.n_robots`` robots.
 
@@ -311,7 +319,11 @@ def run_episode(
     are the world's fixed targets, used instead of sampling. ``terrain``
     (optional) builds the true world from the run's generator and the targets,
     right after the targets are drawn (as the full run places its obstacles).
+    ``map_update`` (``"reset"`` or ``"bayes"``) is the coordinator's map update and
+    ``detection_prob`` (0 < P ≤ 1) the chance that a coverage finds each target of
+    its region (module docstring); the ``bayes`` map uses it too.
     """
+    detection_prob = check_detection_prob(detection_prob)
     p = validate_prior(prior, size=model.n_regions)
     rng = np.random.default_rng(seed)
     names = list(palette) if palette is not None else [f"target{k}" for k in range(n_targets)]
@@ -337,7 +349,7 @@ def run_episode(
         else float(frac[tg.index] * cover[tg.region])
         for tg in targets
     )
-    sim = _GraphSim(model, targets, det, failures or {}, world)
+    sim = _GraphSim(model, targets, det, failures or {}, world, detection_prob, rng)
     coord = Coordinator(
         strategy=make_strategy(strategy),
         prior=p,
@@ -347,6 +359,8 @@ def run_episode(
         n_targets=n_targets,
         rng=rng,
         time_limit=time_limit,
+        map_update=map_update,
+        detection_prob=detection_prob,
     )
     sim.run(coord)
     if world is None:
@@ -372,10 +386,14 @@ class _GraphSim:
         det: Sequence[float],
         failures: Mapping[int, float],
         terrain: Terrain | None = None,
+        detection_prob: float = 1.0,
+        rng: np.random.Generator | None = None,
     ) -> None:
         n = model.n_robots
         self.m = model
         self.terrain = terrain
+        self.detection_prob = detection_prob
+        self.rng = rng  # drawn from only while detection_prob < 1
         self.cover = model.cover if terrain is None else terrain.cover  # true t_cn, s
         self.targets = targets
         self.det = det
@@ -525,6 +543,15 @@ class _GraphSim:
                 self.mode[r], self.goal[r], self.due[r] = _TRAVEL, region, t + trip
         self._cache = None
 
+    def _detected(self, region: int) -> list[int]:
+        """The targets of ``region`` not found yet that the coverage starting now finds
+        (each with probability ``detection_prob``; no draw when it is 1)."""
+        pending = [k for k in self.by_region.get(region, []) if not self.found[k]]
+        if self.detection_prob >= 1.0 or not pending:
+            return pending
+        seen = self.rng.random(len(pending)) < self.detection_prob
+        return [k for k, s in zip(pending, seen, strict=True) if s]
+
     def run(self, coord: Coordinator) -> None:
         t = 0.0
         changed = coord.handle(Event(kind=EventKind.START, time=t), lambda: self.travel(0.0))
@@ -575,9 +602,7 @@ class _GraphSim:
                 self.mode[r], self.region[r], self.due[r] = _COVER, n, t + self.cover[n]
                 if self.terrain is not None:
                     self._place(r, self.terrain.exit(self.anchor[r].known, n))
-                self.finds[r] = sorted(
-                    (t + self.det[k2], k2) for k2 in self.by_region.get(n, []) if not self.found[k2]
-                )
+                self.finds[r] = sorted((t + self.det[k2], k2) for k2 in self._detected(n))
                 self._cache = None
             self._apply(coord, changed, t)
 

@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from mjsearch.record import CameraSpec, Cuboid, TargetMark, VideoConfig
+from mjsearch.record.live import LiveView
 from mjsearch.robot.model import BASE_BODY, CAMERA, LASER_SITE, ROBOT_RADIUS_M
 from mjsearch.sim.episode import Episode, Snapshot
 from mjsearch.world.attach import robot_prefix
@@ -32,7 +33,9 @@ class EpisodeRecording:
     """Observer writing ``run.mcap`` (and, fed from it, ``video.mp4``).
 
     With ``mcap_path=None`` and a video, the MCAP goes to a scratch file that is
-    removed on close, so the video is drawn by the same code either way.
+    removed on close, so the video is drawn by the same code either way. With ``live``
+    (an MCAP path needed), the recorder serves the run on a Foxglove WebSocket server
+    (``record/live.py``) in the process that holds it.
     """
 
     def __init__(
@@ -41,7 +44,10 @@ class EpisodeRecording:
         mcap_path: Path | None,
         video_path: Path | None = None,
         speed: float = 10.0,
+        live: LiveView | None = None,
     ) -> None:
+        if live is not None and mcap_path is None:
+            raise ValueError("EpisodeRecording: a live view needs an MCAP path (recording on)")
         self.episode = episode
         model, data = episode.model, episode.data
         self._scratch = None
@@ -85,6 +91,7 @@ class EpisodeRecording:
             ),
             "laser_pos": tuple(laser_pos),
             "allow_overwrite": True,
+            "live": live,
         }
         # Camera frames reach the recorder from the sensing itself, at their own time.
         self.rec = episode.sensing.open_recorder(recorder, video)

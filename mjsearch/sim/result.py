@@ -24,6 +24,10 @@ Keys (times in seconds of sim time unless named ``wall_*``):
   ``fallback`` (RS/PB chose from ``E`` because ``E_i`` was empty, or DPE used
   ``h = 1`` because the coordination factor zeroed every region).
 - ``events``: the coordinator's log (``kind``, ``time``, and its fields).
+- ``failures`` (only when a robot failed): in order, ``robot``, ``time_s`` (when it
+  stopped), ``region`` (id of the region it was covering or heading to, or null) and
+  ``scheduled_s`` (its ``config.failures`` time, or null when it failed otherwise: a
+  full run's robot stuck for good).
 - ``map_resets``, ``final_map``; ``versions``; ``wall_time_s`` (with
   ``real_time_factor`` and ``full.frames_drawn``, what may differ between two runs
   of the same configuration: :func:`comparable`).
@@ -127,12 +131,32 @@ def build_result(
         ],
         "false_finds": [dict(f) for f in false_finds],
         "events": record["events"],
+        **_failures(config, ids, record["events"]),
         "map_resets": record["map_resets"],
         "final_map": record["final_map"],
         **(extra or {}),
         "versions": versions(),
         "wall_time_s": wall_time_s,
     }
+
+
+def _failures(config: RunConfig, ids: Sequence[str], events: Sequence[dict]) -> dict:
+    """``{"failures": [...]}`` from the ``robot_failed`` events, ``{}`` when there are none."""
+    scheduled = dict(config.failures)
+    out = []
+    for e in events:
+        if e["kind"] != "robot_failed":
+            continue
+        due = scheduled.get(e["robot"])
+        out.append(
+            {
+                "robot": e["robot"],
+                "time_s": e["time"],
+                "region": None if e.get("region") is None else ids[e["region"]],
+                "scheduled_s": due if due is not None and due <= e["time"] + 1e-9 else None,
+            }
+        )
+    return {"failures": out} if out else {}
 
 
 @dataclass

@@ -25,6 +25,7 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
     With ``config.obstacles`` the boxes are drawn as the full run draws them (right
     after the targets, ``place_obstacles``), so both runs of a configuration share
     targets and obstacles; the robots do not know them (``ObstacleTerrain``).
+    ``config.failures``, ``map_update`` and ``detection_prob`` go to ``run_episode``.
     """
     world = search_world.world
 
@@ -45,6 +46,9 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
         min_separation=TARGET_SEPARATION_M,
         targets=fixed_targets(world),
         terrain=terrain if config.obstacles else None,
+        failures=dict(config.failures),
+        map_update=config.map_update,
+        detection_prob=config.detection_prob,
     )
 
 

@@ -69,7 +69,8 @@ class BatchSummary:
 
 
 def project_commit() -> str:
-    """The checkout's short commit, ``+dirty`` if it has changes; ``unknown`` outside git."""
+    """The checkout's short commit, ``+dirty`` if its code has changes (kept results under
+    ``docs/results/``, which a running sweep writes, do not count); ``unknown`` outside git."""
     root = Path(__file__).resolve().parents[2]
 
     def git(*args: str) -> str:
@@ -79,7 +80,7 @@ def project_commit() -> str:
 
     try:
         commit = git("rev-parse", "--short=12", "HEAD")
-        dirty = git("status", "--porcelain", "--untracked-files=no")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs/results")
     except (OSError, subprocess.SubprocessError):
         import mjsearch
 

@@ -10,7 +10,9 @@ Rows: sim time and real-time factor; MuJoCo warnings (the sum of ``data.warning`
 counters at the end); map resets; resident memory (the run's process plus its
 sidecar, sampled once a wall second) at 10 min of sim time and its largest growth
 after it; collisions; the MCAP closed, valid and read back by ``mcap``'s indexed
-reader. Targets: no warning, growth under 50 MB, no collision, the MCAP valid.
+reader. Targets: no warning, growth under 50 MB, no collision, the MCAP valid. The
+memory row's note gives the growth over the second half too: a bounded cache that
+fills shows growth early and none late; a leak grows in both.
 """
 
 from __future__ import annotations
@@ -117,6 +119,8 @@ def run(quick: bool) -> list[dict]:
     settled = [rss for t, rss in watch.samples if t >= min(SETTLED_S, max_time / 2)]
     base = settled[0] if settled else float("nan")
     growth = max(settled) - base if settled else float("nan")
+    half = [rss for t, rss in watch.samples if t >= max_time / 2]
+    late = max(half) - half[0] if half else float("nan")  # still growing, or levelled off?
     sim = result["end_time_s"]
     return [
         row(
@@ -134,8 +138,8 @@ def run(quick: bool) -> list[dict]:
             growth,
             "MB",
             "< 50",
-            f"process + sidecar {base:.0f} MB at {min(SETTLED_S, max_time / 2):g} s sim, "
-            f"{len(watch.samples)} samples",
+            f"process + sidecar {base:.0f} MB at {min(SETTLED_S, max_time / 2):g} s sim; "
+            f"growth in the second half {late:.0f} MB; {len(watch.samples)} samples",
         ),
         row("collisions", result["collisions"], "count", "0", ""),
         row(

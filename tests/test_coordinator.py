@@ -92,8 +92,10 @@ def test_cover_updates_map_and_resets_when_all_covered():
     assert c.handle(ev(E.ENTERED, 10.0, robot=0, region=0), T[:1]) == {}
     assert c.handle(ev(E.COVERED, 20.0, robot=0), T[:1]) == {0: 1}
     np.testing.assert_allclose(c.map.p, [0.0, 1.0, 0.0])
+    assert c.covered_this_round == {0}
     c.handle(ev(E.ENTERED, 40.0, robot=0, region=1), T[:1])
     changed = c.handle(ev(E.COVERED, 60.0, robot=0, region=1), T[:1])
+    assert c.covered_this_round == set()  # a new round after the reset
     assert [e["kind"] for e in c.events].count("map_reset") == 1
     np.testing.assert_allclose(c.map.p, [0.6, 0.4, 0.0])
     assert changed == {0: 0}

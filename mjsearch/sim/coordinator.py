@@ -135,6 +135,8 @@ class Coordinator:
         self.end_time: float | None = None
         self.decisions: list[dict] = []
         self.coverage: list[dict] = []
+        self.covered_this_round: set[int] = set()
+        """Regions covered since the start or the map's last reset (for progress lines)."""
         self.events: list[dict] = []
 
     # ----------------------------------------------------------------- queries
@@ -280,7 +282,9 @@ class Coordinator:
         self._cleared.add(r)
         self._log(t, "covered", robot=r, region=n)
         remain = self.targets_found < self.n_targets
+        self.covered_this_round.add(n)
         if self.map.mark_covered(n, targets_remain=remain):
+            self.covered_this_round.clear()
             self._log(t, "map_reset")
 
     def _target_found(self, r: int, ev: Event) -> None:

@@ -395,7 +395,7 @@ class Episode:
                 progress(
                     float(self.data.time),
                     len(self.lookout.found_colors),
-                    int(np.count_nonzero(~self.coordinator.map.unsearched())),
+                    len(self.coordinator.covered_this_round),
                 )
         self.sensing.collect()  # the last frames taken: recorded, too late to count
         self.wall_time_s = time.perf_counter() - start

@@ -58,15 +58,22 @@ def positive_int(text: str) -> int:
     return _integer(text, 1, "at least 1")
 
 
-def non_negative_float(text: str) -> float:
-    """argparse type: a finite float ≥ 0."""
+def _finite_float(text: str, positive: bool) -> float:
+    """A finite float ≥ 0 (``positive``: > 0) from ``text``, or an argparse error."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (value >= 0 and value != float("inf")):
-        raise argparse.ArgumentTypeError(f"{value} must be a finite number ≥ 0")
+    low_ok = value > 0 if positive else value >= 0
+    if not (low_ok and value != float("inf")):
+        wording = "> 0" if positive else "≥ 0"
+        raise argparse.ArgumentTypeError(f"{value} must be a finite number {wording}")
     return value
+
+
+def non_negative_float(text: str) -> float:
+    """argparse type: a finite float ≥ 0."""
+    return _finite_float(text, positive=False)
 
 
 def number(text: str) -> float:
@@ -79,10 +86,7 @@ def number(text: str) -> float:
 
 def positive_float(text: str) -> float:
     """argparse type: a finite float > 0."""
-    value = non_negative_float(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"{value} must be > 0")
-    return value
+    return _finite_float(text, positive=True)
 
 
 def port_number(text: str) -> int:

@@ -88,11 +88,10 @@ def test_new_options_change_the_key_only_away_from_their_defaults():
 
 
 def test_an_old_result_json_reruns_as_it_was(tmp_path):
-    """A committed ``result.json`` from before the new fields re-runs to the same result."""
+    """A ``result.json`` from before the new fields (a fig5_4 graph run of that table,
+    kept in tests/data) re-runs to the same result."""
     runs = RESULTS / "fig5_4" / "graph" / "runs"
-    path = next(iter(sorted(runs.glob("*/result.json"))), None) if runs.is_dir() else None
-    if path is None:
-        pytest.skip("no committed result.json in this checkout")
+    path = Path(__file__).parent / "data" / "old_result_fig5_4_graph.json"
     old = json.loads(path.read_text())
     assert not {"failures", "map_update", "detection_prob"} & set(old["config"])
     assert main(["run", "--config", str(path), "--out", str(tmp_path / "again")]) == 0

@@ -246,6 +246,7 @@ _RUN_FIELDS = {
     "fail": "failures",
     "map_update": "map_update",
     "detection_prob": "detection_prob",
+    "robot_speed": "robot_speeds",
 }
 
 
@@ -646,6 +647,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="P",
         help="chance in (0, 1] that a coverage finds a target in its region: drawn on the "
         f"graph simulator, used by the bayes map (default {d.detection_prob:g})",
+    )
+    run.add_argument(
+        "--robot-speed",
+        metavar="V,V",
+        help="heterogeneous team: each robot's speed, m/s, one per robot (e.g. 0.5,0.3), "
+        "in (0, 1.2]; its travel and coverage take nominal/V times as long; graph "
+        "simulator only for now (default: all at the nominal 0.5)",
     )
     run.add_argument(
         "--out",

@@ -60,8 +60,8 @@ class PlannerInputs(NamedTuple):
 
     prob: np.ndarray  # (J,)
     travel: np.ndarray  # (N, J) s
-    cover: np.ndarray  # (J,) s
-    inter: np.ndarray  # (J, J) s
+    cover: np.ndarray  # (J,) s, or (N, J) per robot
+    inter: np.ndarray  # (J, J) s, or (N, J, J) per robot
     robot: int
     choices: np.ndarray  # (N,) int, -1 for none
     busy: np.ndarray  # (N,) bool
@@ -83,6 +83,30 @@ def _times(x: ArrayLike, name: str, shape: tuple[int, ...], *, allow_inf: bool) 
     if not allow_inf and a.size and not np.isfinite(a.max()):
         raise ValueError(f"{name} must be finite (coverage durations in seconds)")
     return a
+
+
+def _per_robot_shape(
+    x: ArrayLike, name: str, n_robots: int, shape: tuple[int, ...]
+) -> tuple[int, ...]:
+    """``shape`` (one table for the whole team) or ``(N, *shape)`` (a table per robot,
+    heterogeneous teams), whichever ``x`` has; ``ValueError`` for anything else."""
+    try:
+        got = np.shape(x)
+    except ValueError as exc:  # a ragged sequence
+        raise ValueError(f"{name} must be an array of times in seconds: {exc}") from None
+    if got == shape or got == (n_robots, *shape):
+        return got
+    raise ValueError(
+        f"{name} must have shape {shape} (the whole team) or {(n_robots, *shape)} "
+        f"(one row per robot), got {got}"
+    )
+
+
+def robot_tables(inp: PlannerInputs) -> tuple[np.ndarray, np.ndarray]:
+    """Robot ``i``'s own ``cover`` (J,) and ``inter`` (J, J): row ``i`` of per-robot tables."""
+    cover = inp.cover[inp.robot] if inp.cover.ndim == 2 else inp.cover
+    inter = inp.inter[inp.robot] if inp.inter.ndim == 3 else inp.inter
+    return cover, inter
 
 
 def check_inputs(
@@ -113,8 +137,10 @@ def check_inputs(
         )
     n_robots = t.shape[0]
     t = _times(t, "travel", (n_robots, n_regions), allow_inf=True)
-    c = _times(cover, "cover", (n_regions,), allow_inf=False)
-    m = _times(inter, "inter", (n_regions, n_regions), allow_inf=True)
+    c_shape = _per_robot_shape(cover, "cover", n_robots, (n_regions,))
+    c = _times(cover, "cover", c_shape, allow_inf=False)
+    m_shape = _per_robot_shape(inter, "inter", n_robots, (n_regions, n_regions))
+    m = _times(inter, "inter", m_shape, allow_inf=True)
     if isinstance(robot, bool) or not isinstance(robot, int | np.integer):
         raise ValueError(f"robot must be an integer robot index, got {robot!r}")
     if not 0 <= robot < n_robots:
@@ -305,7 +331,8 @@ def utilities_checked(
 
     The parameters are not validated here (``StrategyConfig`` does that).
     """
-    p, travel, cover, inter = inp.prob, inp.travel, inp.cover, inp.inter
+    p, travel = inp.prob, inp.travel
+    cover, inter = robot_tables(inp)
     t_i = travel[inp.robot]
     mask = candidate_regions(inp)
     g = p / _cost(t_i, cover, k1, k2)
@@ -352,8 +379,10 @@ def dpe_utilities(
     Args:
         prob: (J,) current map ``p``.
         travel: (N, J) ``travel[j, n] = t_n^j`` (s) from robot ``j``'s position; ∞ = unreachable.
-        cover: (J,) coverage times ``t_cn`` (s).
-        inter: (J, J) ``inter[n, m] = t_{n→m}`` (s), exit of ``n`` to entry of ``m``.
+        cover: (J,) coverage times ``t_cn`` (s), or (N, J) per robot (heterogeneous
+            team: row ``i`` is robot ``i``'s, used for its payoff and its look-ahead).
+        inter: (J, J) ``inter[n, m] = t_{n→m}`` (s), exit of ``n`` to entry of ``m``, or
+            (N, J, J) per robot (row ``i`` used for robot ``i``).
         robot: index ``i`` of the deciding robot.
         choices: (N,) each robot's current decision, -1 for none (``choices[i]`` ignored).
         busy: (N,) robot ``j`` is covering ``choices[j]`` (``busy[i]`` ignored).

@@ -91,7 +91,8 @@ def _frozen(a: np.ndarray) -> np.ndarray:
 class DecisionView:
     """What robot ``robot`` sees when it decides (the planner contract's inputs).
 
-    ``prob`` (J,), ``travel`` (N, J) s, ``cover`` (J,) s, ``inter`` (J, J) s,
+    ``prob`` (J,), ``travel`` (N, J) s, ``cover`` (J,) or per robot (N, J) s,
+    ``inter`` (J, J) or per robot (N, J, J) s,
     ``choices`` (N,) int (-1 for none; ``choices[robot]`` is its current
     choice), ``busy`` (N,) bool. Validated on construction and stored as
     read-only arrays (arrays that are already read-only are shared, not copied).

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from mjsearch.planning.dpe import check_horizon
 from mjsearch.planning.probability import MAP_UPDATES, check_detection_prob
 from mjsearch.planning.strategies import StrategyConfig
+from mjsearch.robot.model import MAX_SPEED_MPS
 
 if TYPE_CHECKING:
     from mjsearch.perception.camera import CameraConfig
@@ -33,6 +34,7 @@ KEY_OMITS_AT_DEFAULT: dict[str, Any] = {
     "failures": (),
     "map_update": "reset",
     "detection_prob": 1.0,
+    "robot_speeds": (),
 }
 """Fields newer than the committed ``runs.csv`` tables, and their defaults: while a field
 has its default, :meth:`RunConfig.to_dict` (so ``result.json``, a table's ``config``
@@ -78,6 +80,10 @@ class RunConfig:
         detection_prob: ``P`` in (0, 1], the chance that one coverage of a target's
             region finds it: the graph simulator draws it, the ``bayes`` map uses it
             (a full run's camera decides what it finds).
+        robot_speeds: heterogeneous team: robot ``k``'s speed (m/s, one per robot, in
+            (0, ``MAX_SPEED_MPS``]); its travel and coverage durations are the nominal
+            ones times nominal / speed. Empty: every robot at the nominal speed.
+            Graph simulator only, without obstacles, for now.
     """
 
     world: str = "office_25"
@@ -100,6 +106,7 @@ class RunConfig:
     failures: tuple[tuple[int, float], ...] = ()
     map_update: str = "reset"
     detection_prob: float = 1.0
+    robot_speeds: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, str) or not self.world:
@@ -137,12 +144,14 @@ class RunConfig:
         except ValueError as exc:
             raise ConfigError(f"{exc} (--detection-prob)") from None
         object.__setattr__(self, "detection_prob", p)
+        object.__setattr__(self, "robot_speeds", parse_robot_speeds(self.robot_speeds, self))
 
     def to_dict(self) -> dict:
         """JSON-ready, every option included (what :meth:`from_dict` reads), except the
         fields of ``KEY_OMITS_AT_DEFAULT`` while they have their default value."""
         data = dataclasses.asdict(self)
         data["failures"] = [[k, t] for k, t in self.failures]
+        data["robot_speeds"] = list(self.robot_speeds)
         for name, default in KEY_OMITS_AT_DEFAULT.items():
             if getattr(self, name) == default:
                 del data[name]
@@ -195,6 +204,43 @@ class RunConfig:
             except ValueError as exc:
                 raise ConfigError(f"strategy: {exc}") from None
         return cls(**values)
+
+
+def parse_robot_speeds(value: Any, config: RunConfig) -> tuple[float, ...]:
+    """``robot_speeds`` (``--robot-speed``) as a tuple of m/s: empty, or one speed per
+    robot in (0, ``MAX_SPEED_MPS``]; a string may hold them comma-separated.
+
+    Raises:
+        ConfigError: a bad number or count, a speed out of range, or speeds on a run they
+            are not implemented for yet (``--sim full``, ``--obstacles``).
+    """
+    where = "robot_speeds (--robot-speed)"
+    if isinstance(value, str):
+        value = [v for v in value.split(",") if v.strip()]
+    if not isinstance(value, list | tuple):
+        raise ConfigError(f"{where}: give one speed (m/s) per robot, got {value!r}")
+    speeds = []
+    for v in value:
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            raise ConfigError(f"{where}: {v!r} is not a speed in m/s") from None
+        if isinstance(v, bool) or not 0.0 < x <= MAX_SPEED_MPS:
+            raise ConfigError(
+                f"{where}: {v!r} must be in (0, {MAX_SPEED_MPS}] m/s (the P3DX top speed)"
+            )
+        speeds.append(x)
+    if not speeds:
+        return ()
+    if len(speeds) != config.robots:
+        raise ConfigError(
+            f"{where}: {len(speeds)} speeds for {config.robots} robots; give one per robot"
+        )
+    if config.sim != "graph":
+        raise ConfigError(f"{where} is graph-only for now (--sim graph), not --sim {config.sim}")
+    if config.obstacles:
+        raise ConfigError(f"{where} does not work with --obstacles yet")
+    return tuple(speeds)
 
 
 def parse_failures(value: Any, robots: int) -> tuple[tuple[int, float], ...]:

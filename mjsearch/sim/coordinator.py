@@ -108,9 +108,14 @@ class Coordinator:
         j = self.map.n_regions
         self._cover = np.array(cover, dtype=float)
         self._inter = np.array(inter, dtype=float)
-        if self._cover.shape != (j,) or self._inter.shape != (j, j):
+        # per-robot tables (N, J) and (N, J, J) for a heterogeneous team (planner contract)
+        if self._cover.shape not in ((j,), (n_robots, j)) or self._inter.shape not in (
+            (j, j),
+            (n_robots, j, j),
+        ):
             raise ValueError(
-                f"cover must have shape ({j},) and inter ({j}, {j}) for {j} regions, "
+                f"cover must have shape ({j},) or ({n_robots}, {j}) and inter ({j}, {j}) or "
+                f"({n_robots}, {j}, {j}) for {j} regions and {n_robots} robots, "
                 f"got {self._cover.shape} and {self._inter.shape}"
             )
         self._cover.setflags(write=False)

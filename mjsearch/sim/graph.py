@@ -96,6 +96,7 @@ class TimeModel:
     cover: np.ndarray  # (J,)
     detection_samples: tuple[np.ndarray, ...] | None = None
     entry_travel: np.ndarray | None = None  # (J, J), zero diagonal
+    speed_scale: np.ndarray | None = None  # (N,) nominal / robot speed; None: all nominal
 
     def __post_init__(self) -> None:
         cover = np.asarray(self.cover, dtype=float)
@@ -110,6 +111,11 @@ class TimeModel:
             self, "spawn_travel", _ro(st, "spawn_travel", (st.shape[0], j), allow_inf=True)
         )
         object.__setattr__(self, "inter", _ro(self.inter, "inter", (j, j), allow_inf=True))
+        if self.speed_scale is not None:
+            sc = _ro(self.speed_scale, "speed_scale", (st.shape[0],), allow_inf=False)
+            if not (sc > 0).all():
+                raise ValueError(f"speed_scale must be > 0 (nominal / speed), got {sc.tolist()}")
+            object.__setattr__(self, "speed_scale", sc)
         if self.entry_travel is not None:
             ee = _ro(self.entry_travel, "entry_travel", (j, j), allow_inf=True)
             if np.diagonal(ee).any():
@@ -140,6 +146,22 @@ class TimeModel:
     @property
     def n_regions(self) -> int:
         return int(self.cover.shape[0])
+
+    @property
+    def scale(self) -> np.ndarray:
+        """(N,) factor on robot ``r``'s travel and coverage durations (nominal / its
+        speed; all 1 for a team at the nominal speed)."""
+        if self.speed_scale is None:
+            return np.ones(self.n_robots)
+        return self.speed_scale
+
+    def planner_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """``cover`` and ``inter`` as the strategies get them: the team's (J,) and
+        (J, J) without ``speed_scale``, else per robot (N, J) and (N, J, J)."""
+        if self.speed_scale is None:
+            return self.cover, self.inter
+        sc = self.speed_scale
+        return sc[:, None] * self.cover[None, :], sc[:, None, None] * self.inter[None, :, :]
 
     def detection_time(self, region: int, xy: Sequence[float]) -> float | None:
         """Seconds into ``region``'s coverage when a target at ``xy`` is seen, if known."""
@@ -350,11 +372,12 @@ def run_episode(
         for tg in targets
     )
     sim = _GraphSim(model, targets, det, failures or {}, world, detection_prob, rng)
+    cover_table, inter_table = model.planner_tables()
     coord = Coordinator(
         strategy=make_strategy(strategy),
         prior=p,
-        cover=model.cover,
-        inter=model.inter,
+        cover=cover_table,
+        inter=inter_table,
         n_robots=model.n_robots,
         n_targets=n_targets,
         rng=rng,
@@ -391,6 +414,9 @@ class _GraphSim:
     ) -> None:
         n = model.n_robots
         self.m = model
+        if model.speed_scale is not None and terrain is not None:
+            raise ValueError("per-robot speeds (speed_scale) are not supported with a terrain yet")
+        self.scale = model.scale.tolist()  # per robot: nominal / speed
         self.terrain = terrain
         self.detection_prob = detection_prob
         self.rng = rng  # drawn from only while detection_prob < 1
@@ -402,7 +428,8 @@ class _GraphSim:
             if not 0 <= r < n:
                 raise ValueError(f"failures names robot {r}; there are {n} robots")
         self.mode = [_IDLE] * n
-        self.base = np.array(model.spawn_travel, dtype=float)  # travel row at base_t
+        # travel row at base_t, in robot r's own seconds
+        self.base = np.array(model.spawn_travel, dtype=float) * model.scale[:, None]
         self.anchor: list[Anchor] = []
         self.via: list[list[_Via]] = []  # per robot and region (with a terrain)
         self._entries: dict[tuple[frozenset[int], int], Anchor] = {}
@@ -510,7 +537,9 @@ class _GraphSim:
 
     def _exit_row(self, r: int) -> np.ndarray:
         """Times from where robot ``r``'s coverage ends (it is covering), s."""
-        return self.m.inter[self.region[r]] if self.terrain is None else self.anchor[r].row
+        if self.terrain is None:
+            return self.m.inter[self.region[r]] * self.scale[r]
+        return self.anchor[r].row
 
     def _trip(self, r: int, region: int, time: float) -> tuple[float, EventKind]:
         """When robot ``r``'s trip to ``region`` (``time`` s on its map) ends, and how."""
@@ -599,10 +628,13 @@ class _GraphSim:
             if kind is EventKind.PATH_BLOCKED and r not in changed:
                 changed = {**changed, r: coord.decision(r)}  # a kept decision: new route
             if kind is EventKind.ENTERED and coord.state(r) is RobotState.BUSY:
-                self.mode[r], self.region[r], self.due[r] = _COVER, n, t + self.cover[n]
+                dur = self.cover[n] * self.scale[r]  # robot r's own coverage time, s
+                self.mode[r], self.region[r], self.due[r] = _COVER, n, t + dur
                 if self.terrain is not None:
                     self._place(r, self.terrain.exit(self.anchor[r].known, n))
-                self.finds[r] = sorted((t + self.det[k2], k2) for k2 in self._detected(n))
+                self.finds[r] = sorted(
+                    (t + self.det[k2] * self.scale[r], k2) for k2 in self._detected(n)
+                )
                 self._cache = None
             self._apply(coord, changed, t)
 

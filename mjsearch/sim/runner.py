@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
+
+import numpy as np
 
 from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.config import RunConfig
@@ -25,7 +28,8 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
     With ``config.obstacles`` the boxes are drawn as the full run draws them (right
     after the targets, ``place_obstacles``), so both runs of a configuration share
     targets and obstacles; the robots do not know them (``ObstacleTerrain``).
-    ``config.failures``, ``map_update`` and ``detection_prob`` go to ``run_episode``.
+    ``config.failures``, ``map_update`` and ``detection_prob`` go to ``run_episode``;
+    ``config.robot_speeds`` scale each robot's durations (``TimeModel.speed_scale``).
     """
     world = search_world.world
 
@@ -33,8 +37,13 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
         boxes = place_obstacles(search_world, config.obstacles, rng, targets, config.robots)
         return obstacle_terrain(search_world, boxes, config.robots)
 
+    model = search_world.time_model(config.robots)
+    if config.robot_speeds:  # heterogeneous team: robot k's durations × nominal / speed
+        nominal = search_world.tables.view.speed_mps
+        scale = np.array([nominal / v for v in config.robot_speeds])
+        model = dataclasses.replace(model, speed_scale=scale)
     return run_episode(
-        search_world.time_model(config.robots),
+        model,
         world.priors,
         search_world.floor_points,
         strategy=config.strategy,

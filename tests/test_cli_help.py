@@ -70,7 +70,7 @@ def test_status_line_says_sim_time_targets_regions_and_real_time_factor():
 def test_a_run_without_a_terminal_prints_a_status_line_now_and_then(
     tmp_path, capsys, monkeypatch
 ):
-    monkeypatch.setattr(full_run, "STATUS_EVERY_S", 0.5)
+    monkeypatch.setattr(full_run, "STATUS_EVERY_S", 0.05)
     args = ["run", "--world", "office_06", "--no-video", "--no-record", "--max-time", "20"]
     assert main([*args, "--out", str(tmp_path / "run")]) == 0
     lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("office_06")]

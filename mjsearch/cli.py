@@ -533,11 +533,20 @@ def _recover(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from mjsearch.paths import WORLDS_DIR
-
+    """The ``mjsearch`` parser: one function per command family adds its commands."""
     parser = _Parser(prog="mjsearch", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=mjsearch.__version__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _add_world_commands(sub)
+    _add_run_command(sub)
+    _add_experiment_commands(sub)
+    _add_tool_commands(sub)
+    return parser
+
+
+def _add_world_commands(sub) -> None:
+    """``mjsearch world info|render|build``."""
+    from mjsearch.paths import WORLDS_DIR
 
     world = sub.add_parser("world", help="inspect, picture and build worlds")
     world_sub = world.add_subparsers(dest="world_command", required=True, parser_class=_Parser)
@@ -560,8 +569,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder (default: the bundled worlds, mjsearch/worlds/)",
     )
     build.set_defaults(func=_world_build)
-    from mjsearch.planning.dpe import COORDINATIONS
-    from mjsearch.planning.probability import MAP_UPDATES
+
+
+def _add_run_command(sub) -> None:
+    """``mjsearch run`` and its options (defaults from ``RunConfig``)."""
     from mjsearch.sim.config import RunConfig
 
     d = RunConfig()  # the one source of every default
@@ -570,6 +581,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulate one search and write its result",
         description="Options left out take their value from --config, else the default.",
     )
+    _add_search_options(run, d)
+    _add_strategy_options(run, d)
+    _add_full_run_options(run, d)
+
+
+def _add_search_options(run, d) -> None:
+    """``mjsearch run``: the simulator, world, team, targets and seed."""
     run.add_argument(
         "--config",
         type=Path,
@@ -603,6 +621,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="v in [0, 1): truth = prior x (1 + U(-v, v)), normalised "
         f"(default {d.prior_variation})",
     )
+
+
+def _add_strategy_options(run, d) -> None:
+    """``mjsearch run``: strategy parameters, limits and map updates."""
+    from mjsearch.planning.dpe import COORDINATIONS
+    from mjsearch.planning.probability import MAP_UPDATES
+
     run.add_argument(
         "--k1", type=non_negative_float, help=f"DPE travel-time gain (default {d.strategy.k1})"
     )
@@ -660,6 +685,10 @@ def build_parser() -> argparse.ArgumentParser:
         type=Path,
         help="output folder (default ./logs/<time>_<world>_... under the current folder)",
     )
+
+
+def _add_full_run_options(run, d) -> None:
+    """``mjsearch run``: the full run's cameras, outputs and live view."""
     full = run.add_argument_group("full run (--sim full)")
     full.add_argument(
         "--camera-hz", type=positive_float, help=f"camera rate, Hz (default {d.camera_hz:g})"
@@ -726,6 +755,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.set_defaults(func=_run)
 
+
+def _add_experiment_commands(sub) -> None:
+    """``mjsearch experiment list|run|report|gap``."""
     experiment = sub.add_parser("experiment", help="batches of runs from experiment files")
     exp_sub = experiment.add_subparsers(
         dest="experiment_command", required=True, parser_class=_Parser
@@ -778,6 +810,9 @@ def build_parser() -> argparse.ArgumentParser:
     gap.add_argument("--out", type=Path, help="output folder (default ./logs/experiments/<name>/)")
     gap.set_defaults(func=_experiment_gap)
 
+
+def _add_tool_commands(sub) -> None:
+    """``mjsearch video``, ``recover`` and ``doctor``."""
     video = sub.add_parser("video", help="render the run video from a recorded MCAP alone")
     video.add_argument("mcap", type=Path, help="run.mcap of a full run")
     video.add_argument("-o", "--output", type=Path, required=True, help="MP4 file to write")
@@ -797,7 +832,6 @@ def build_parser() -> argparse.ArgumentParser:
 
     doctor = sub.add_parser("doctor", help="check that offscreen rendering works here")
     doctor.set_defaults(func=_doctor)
-    return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:

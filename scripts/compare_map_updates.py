@@ -7,7 +7,8 @@ The folder holds one batch per (map update, P) named ``<update>_p<P digits>``
 (``reset_p07``, ``bayes_p07``, made with ``mjsearch experiment run``). Per world,
 strategy and P: the mean search time of each update (runs that did not find every
 target count at their time limit, marked ≥), the paired difference bayes − reset
-over the seeds, and the two-sided Wilcoxon signed-rank p (SciPy) of that pairing.
+over the seeds, and the two-sided Wilcoxon signed-rank p of that pairing (``experiments.stats``, as
+the experiment reports compute it).
 """
 
 from __future__ import annotations
@@ -17,8 +18,7 @@ import json
 import statistics
 from pathlib import Path
 
-from scipy.stats import wilcoxon
-
+from mjsearch.experiments.stats import paired_wilcoxon
 from mjsearch.experiments.table import read_rows
 
 
@@ -59,7 +59,8 @@ def main() -> int:
             a = [reset[(world, label, s)] for s in seeds]
             b = [bayes[(world, label, s)] for s in seeds]
             diff = [y[0] - x[0] for x, y in zip(a, b, strict=True)]
-            p = wilcoxon(diff).pvalue if any(diff) else float("nan")
+            test = paired_wilcoxon([y[0] for y in b], [x[0] for x in a])
+            p = float("nan") if test.p is None else test.p
             verdict = (
                 "no difference"
                 if not any(diff)

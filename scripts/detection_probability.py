@@ -20,9 +20,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import subprocess
 from collections import Counter
 from pathlib import Path
+
+from mjsearch.experiments.batch import project_commit
 
 
 def kind(region: str) -> str:
@@ -71,7 +72,7 @@ def main() -> int:
         "# The camera's detection probability per coverage (full physics)",
         "",
         "From `scripts/detection_probability.py` (its docstring gives the rule). "
-        f"Commit `{_commit()}`.",
+        f"Commit `{project_commit()}`.",
         "",
         "| batch | kind | runs | targets | found before their region was covered | "
         "tries | hits | P(hit per coverage) | 95 % CI |",
@@ -96,15 +97,6 @@ def main() -> int:
         args.output.write_text(text)
     print(text)
     return 0
-
-
-def _commit() -> str:
-    try:
-        return subprocess.run(
-            ["git", "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 if __name__ == "__main__":

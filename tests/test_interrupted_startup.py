@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+from proc_util import processes
 
 from mjsearch.cli import main
 from mjsearch.record import readback
@@ -35,16 +36,7 @@ STEPS = {
 def _children() -> set[int]:
     """PIDs of this process's live children."""
     me = str(os.getpid())
-    kids = set()
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if fields[1] == me and fields[0] != "Z":
-                kids.add(int(entry.name))
-    return kids
+    return {pid for pid, fields in processes() if fields[1] == me and fields[0] != "Z"}
 
 
 @pytest.mark.parametrize("step", list(STEPS))

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
+from proc_util import processes
 
 from mjsearch.cli import main
 from mjsearch.record import readback
@@ -67,16 +68,7 @@ def killed(tmp_path_factory) -> dict:
 
 def _group_pids(pgid: int) -> list[str]:
     """PIDs of the live processes in process group ``pgid``."""
-    pids = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[2]) == pgid:
-                pids.append(entry.name)
-    return pids
+    return [str(pid) for pid, fields in processes() if int(fields[2]) == pgid]
 
 
 def test_every_process_of_the_run_was_killed(killed):

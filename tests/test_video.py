@@ -23,8 +23,9 @@ from mjsearch.record.video import (
     probability_rgb,
     render_video,
 )
-from mjsearch.record.video_labels import MARGIN_PX, fit_label, measure, short_id
+from mjsearch.record.video_labels import MARGIN_PX, fit_label, measure
 from mjsearch.record.video_legend import BG, LEGEND, legend_rows, legend_strip
+from mjsearch.world.semantics import short_region_id as short_id
 
 SECONDS = 30.0
 HOLD_S = VideoConfig().hold_s

@@ -7,10 +7,11 @@ region's box (less a margin): as written, then ``room_01`` → ``r01`` and ``p=0
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 import cv2
+
+from mjsearch.world.semantics import short_region_id
 
 FONT = cv2.FONT_HERSHEY_SIMPLEX
 LABEL_SCALES = (0.45, 0.38, 0.32)
@@ -20,17 +21,10 @@ MARGIN_PX = 3
 LINE_GAP_PX = 4
 """Gap between a label's lines, px."""
 
-_ID = re.compile(r"^([A-Za-z])[A-Za-z]*_?(\d+)$")
-
-
-def short_id(rid: str) -> str:
-    """``corridor_06`` → ``c06``, ``room_01`` → ``r01``; other ids unchanged."""
-    m = _ID.match(rid)
-    return f"{m.group(1)}{m.group(2)}" if m else rid
 
 
 def _short_line(line: str) -> str:
-    return line.removeprefix("p=") if line.startswith("p=") else short_id(line)
+    return line.removeprefix("p=") if line.startswith("p=") else short_region_id(line)
 
 
 @dataclass(frozen=True)

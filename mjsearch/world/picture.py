@@ -8,7 +8,6 @@ fits the box: as is, smaller, turned along a tall box, then with the id shortene
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import matplotlib
@@ -23,7 +22,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.transforms import Affine2D  # noqa: E402
 
 from mjsearch.world.rasterize import geom_footprint  # noqa: E402
-from mjsearch.world.semantics import Region, World  # noqa: E402
+from mjsearch.world.semantics import Region, World, short_region_id  # noqa: E402
 
 OBSTACLE = "0.15"
 UNKNOWN = "tab:purple"
@@ -32,13 +31,6 @@ SPAWN_R = 0.2
 """Radius of a spawn marker, m."""
 LABEL_PT = (9.0, 8.0, 7.0)
 """Font sizes tried for region labels, pt (the shortened form also at 6)."""
-_ID = re.compile(r"^([A-Za-z])[A-Za-z]*_?(\d+)$")
-
-
-def short_id(rid: str) -> str:
-    """``corridor_06`` → ``c06``, ``room_01`` → ``r01``; other ids unchanged."""
-    m = _ID.match(rid)
-    return f"{m.group(1)}{m.group(2)}" if m else rid
 
 
 def ink(rgb) -> str:
@@ -52,7 +44,7 @@ def label_forms(region: Region, tall: bool) -> list[tuple[str, float, float]]:
     turned (``tall`` boxes), one line, then the same with the id shortened."""
     prior = f"{region.prior:.3f}"
     forms = []
-    for rid, sizes in ((region.id, LABEL_PT), (short_id(region.id), (*LABEL_PT, 6.0))):
+    for rid, sizes in ((region.id, LABEL_PT), (short_region_id(region.id), (*LABEL_PT, 6.0))):
         forms += [(f"{rid}\n{prior}", s, 0.0) for s in sizes]
         if tall:
             forms.append((f"{rid}\n{prior}", sizes[0], 90.0))

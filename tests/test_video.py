@@ -25,7 +25,7 @@ from mjsearch.record.video import (
 )
 from mjsearch.record.video_labels import MARGIN_PX, fit_label, measure
 from mjsearch.record.video_legend import BG, LEGEND, legend_rows, legend_strip
-from mjsearch.world.semantics import short_region_id as short_id
+from mjsearch.world.region_ids import short_region_id as short_id
 
 SECONDS = 30.0
 HOLD_S = VideoConfig().hold_s

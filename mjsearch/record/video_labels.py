@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import cv2
 
-from mjsearch.world.semantics import short_region_id
+from mjsearch.world.region_ids import short_region_id
 
 FONT = cv2.FONT_HERSHEY_SIMPLEX
 LABEL_SCALES = (0.45, 0.38, 0.32)
@@ -20,7 +20,6 @@ MARGIN_PX = 3
 """Least gap between a label and its region box's edge, px."""
 LINE_GAP_PX = 4
 """Gap between a label's lines, px."""
-
 
 
 def _short_line(line: str) -> str:

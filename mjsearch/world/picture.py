@@ -22,7 +22,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.transforms import Affine2D  # noqa: E402
 
 from mjsearch.world.rasterize import geom_footprint  # noqa: E402
-from mjsearch.world.semantics import Region, World, short_region_id  # noqa: E402
+from mjsearch.world.region_ids import short_region_id  # noqa: E402
+from mjsearch.world.semantics import Region, World  # noqa: E402
 
 OBSTACLE = "0.15"
 UNKNOWN = "tab:purple"

@@ -40,15 +40,7 @@ _REGION = re.compile(r"^region/([^/]+)(?:/([^/]+))?$")
 _SPAWN = re.compile(r"^spawn/(.+)$")
 _SPAWN_INDEX = re.compile(r"^(0|[1-9][0-9]*)$")
 _BUNDLED = re.compile(r"^office_\d\d$")
-_NUMBERED_ID = re.compile(r"^([A-Za-z])[A-Za-z]*_?(\d+)$")
 
-
-
-def short_region_id(rid: str) -> str:
-    """A region id shortened for a small label: ``corridor_06`` → ``c06``, ``room_01`` →
-    ``r01``; an id that is not a word and a number is returned unchanged."""
-    m = _NUMBERED_ID.match(rid)
-    return f"{m.group(1)}{m.group(2)}" if m else rid
 
 @dataclass(frozen=True)
 class Region:

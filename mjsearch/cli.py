@@ -308,8 +308,8 @@ def _run(args: argparse.Namespace) -> int:
     live = _live_view(args, config)
     _warn(load_world(config.world).lookalike_warnings())
     out = args.out or _default_out(config)
-    if config.sim == "graph":
-        result = _run_graph_interruptible(config)
+    if config.sim in ("graph", "planar"):
+        result = _run_fast_interruptible(config)
         path = write_result(result, out)
         print(summary_line(result))
         print(f"wrote {path}")
@@ -381,20 +381,25 @@ def _live_view(args: argparse.Namespace, config):
     return live
 
 
-def _run_graph_interruptible(config) -> dict:
-    """``run_graph``; Ctrl-C or SIGTERM gives an ``interrupted`` result with its stage."""
+def _run_fast_interruptible(config) -> dict:
+    """``run_graph`` or ``run_planar``; Ctrl-C or SIGTERM gives an ``interrupted`` result
+    with its stage."""
     from mjsearch.signals import StopRequest
     from mjsearch.sim.result import Startup, interrupted_result
-    from mjsearch.sim.runner import run_graph
+
+    if config.sim == "planar":
+        from mjsearch.sim.planar import run_planar as run
+    else:
+        from mjsearch.sim.runner import run_graph as run
 
     start, startup = time.perf_counter(), Startup()
     try:
         with StopRequest(interrupting=True):
-            return run_graph(config, startup)
+            return run(config, startup)
     except KeyboardInterrupt:
         return interrupted_result(
             config=config,
-            simulator="graph",
+            simulator=config.sim,
             startup=startup,
             wall_time_s=time.perf_counter() - start,
         )
@@ -597,8 +602,9 @@ def _add_search_options(run, d) -> None:
     )
     run.add_argument(
         "--sim",
-        choices=["graph", "full"],
-        help=f"graph: region-level durations (fast); full: MuJoCo (default {d.sim})",
+        choices=list(_simulators()),
+        help="graph: region-level durations (fastest); full: MuJoCo; planar: kinematic "
+        f"robots, cameras and laser by ray casting on the grid (default {d.sim})",
     )
     run.add_argument("--world", help=f"MJCF path or bundled world name (default {d.world})")
     run.add_argument(
@@ -756,6 +762,12 @@ def _add_full_run_options(run, d) -> None:
     run.set_defaults(func=_run)
 
 
+def _simulators() -> tuple[str, ...]:
+    from mjsearch.sim.config import SIMULATORS
+
+    return SIMULATORS
+
+
 def _add_experiment_commands(sub) -> None:
     """``mjsearch experiment list|run|report|gap``."""
     experiment = sub.add_parser("experiment", help="batches of runs from experiment files")
@@ -770,7 +782,7 @@ def _add_experiment_commands(sub) -> None:
     )
     batch.add_argument("experiment", help="bundled experiment name (fig5_2) or a TOML path")
     batch.add_argument(
-        "--sim", choices=["graph", "full"], help="override the file's simulator (default: its)"
+        "--sim", choices=list(_simulators()), help="override the file's simulator (default: its)"
     )
     batch.add_argument(
         "--seeds", type=seed_range, metavar="A-B", help="override the seeds (default: the file's)"

@@ -176,7 +176,7 @@ def parse_seeds(value: Any, where: str = "seeds") -> tuple[int, ...]:
         return tuple(range(first, last + 1))
     if isinstance(value, list) and value and all(_is_int(v) and v >= 0 for v in value):
         return tuple(dict.fromkeys(int(v) for v in value))
-    raise ExperimentError(f"{where}: give \"A-B\" or a non-empty list of integers ≥ 0")
+    raise ExperimentError(f'{where}: give "A-B" or a non-empty list of integers ≥ 0')
 
 
 def _is_int(v: Any) -> bool:

@@ -197,8 +197,7 @@ def parse_rows(lines: Iterable[str]) -> list[dict]:
         return []
     if tuple(header) != COLUMNS:
         raise ValueError(
-            "runs.csv: the header does not match this version's columns; "
-            "start a new output folder"
+            "runs.csv: the header does not match this version's columns; start a new output folder"
         )
     return [{c: _typed(c, v) for c, v in zip(COLUMNS, cells, strict=True)} for cells in reader]
 

@@ -84,6 +84,10 @@ def _run(config: RunConfig, out_dir: str | None) -> dict:
         from mjsearch.sim.runner import run_graph
 
         return run_graph(config)
+    if config.sim == "planar":
+        from mjsearch.sim.planar import run_planar
+
+        return run_planar(config)
     from mjsearch.sim.full_run import run_full
 
     if out_dir is not None:

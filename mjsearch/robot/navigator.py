@@ -22,8 +22,10 @@ disc meets it), the robot replans on its map and reports :class:`PathBlocked`; a
 moves the goal as requested again, never the spot it was moved to. A robot that makes
 no progress, or waits for others too long, stops and reports :class:`Stuck`.
 
-Pose: the true pose of ``base_link`` from the simulation. The paper assumes the robots
-are localised (laser and odometry), so the true pose stands in for a localiser.
+The navigator drives a *body*: in MuJoCo a :class:`~mjsearch.robot.mujoco_body.MujocoBody`
+(the true pose of ``base_link``, which stands in for a localiser, as the paper assumes
+localised robots; the laser and sonars by ray casting; the wheel actuators), on the
+planar simulator a kinematic one (:meth:`Navigator.on_body`).
 
 Rates: call :meth:`Navigator.update` at the control rate (``control_hz``, 20 Hz); the
 laser (10 Hz) and sonars (5 Hz) are sampled inside it at their own rates. Nothing runs at
@@ -34,10 +36,9 @@ from __future__ import annotations
 
 import enum
 import math
-import re
 from collections.abc import Iterable, Sequence
+from typing import Any
 
-import mujoco
 import numpy as np
 
 from mjsearch.planning.grid import GridMap
@@ -49,7 +50,7 @@ from mjsearch.robot.guarded_follower import (
     SPIN_RADIUS_M,
     GuardedFollower,
 )
-from mjsearch.robot.model import BASE_BODY, WHEEL_ACTUATORS
+from mjsearch.robot.mujoco_body import MujocoBody
 from mjsearch.robot.nav_config import DEFAULT_CONFIG, NavigatorConfig
 from mjsearch.robot.nav_events import (
     Arrived,
@@ -68,7 +69,6 @@ from mjsearch.robot.route_planner import (
     SHORT_HOP_MARGIN_M,
     RoutePlanner,
 )
-from mjsearch.robot.sensors import RangeSensors
 from mjsearch.robot.task import Task
 from mjsearch.robot.team_rules import Move, TeamRules
 
@@ -101,7 +101,8 @@ class PlanOutcome(enum.Enum):
 
 
 class Navigator:
-    """Navigation of robot ``prefix`` in ``model``/``data`` on its own copy of ``grid``.
+    """Navigation of robot ``prefix`` in ``model``/``data`` on its own copy of ``grid``
+    (another body: :meth:`on_body`).
 
     Args:
         model, data: the compiled model with the robot attached under ``prefix``, and
@@ -116,22 +117,44 @@ class Navigator:
 
     def __init__(
         self,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
+        model,
+        data,
         prefix: str,
         grid: GridMap,
         config: NavigatorConfig = DEFAULT_CONFIG,
         fields: DistanceFieldCache = SHARED_FIELDS,
     ) -> None:
-        self.index = _robot_index(prefix)
-        self.model, self.data, self.config = model, data, config
-        self.body = model.body(prefix + BASE_BODY).id
-        self.actuators = np.array([model.actuator(prefix + a).id for a in WHEEL_ACTUATORS])
-        self.sensors = RangeSensors(model, prefix, laser=config.laser, sonar=config.sonar)
-        self.own_map = OwnMap(grid, config)
+        body = MujocoBody(model, data, prefix, config.laser, config.sonar)
+        self._setup(body, grid, config, fields, GuardedFollower(OwnMap(grid, config), config))
+        self.model, self.data = model, data
+        self.body, self.actuators = body.body, body.actuators
+
+    @classmethod
+    def on_body(
+        cls,
+        body: Any,
+        grid: GridMap,
+        config: NavigatorConfig,
+        fields: DistanceFieldCache,
+        following: Any,
+    ) -> Navigator:
+        """A navigator that drives ``body`` (``index``, ``time``, ``pose``, ``position``,
+        ``sensors`` with the latest ``laser``/``sonar`` scans, ``poll()``,
+        ``drive(command)``) through ``following`` (a ``GuardedFollower``'s methods, on
+        ``following.own_map``), instead of a robot of a MuJoCo model."""
+        navigator = cls.__new__(cls)
+        navigator._setup(body, grid, config, fields, following)
+        return navigator
+
+    def _setup(self, body, grid: GridMap, config: NavigatorConfig, fields, following) -> None:
+        self.index = body.index
+        self.config = config
+        self.robot = body
+        self.sensors = body.sensors
+        self.own_map = following.own_map
         self.prior, self.marks = grid, self.own_map.marks  # the marks are edited in place
         self.planner = RoutePlanner(grid.resolution, config, fields)
-        self.following = GuardedFollower(self.own_map, config)
+        self.following = following
         self.follower = self.following.follower
         self.avoidance = self.following.avoidance
         self.team = TeamRules(self.index, self.own_map, self.planner, config)
@@ -154,15 +177,13 @@ class Navigator:
     # -- state ---------------------------------------------------------------------
     @property
     def pose(self) -> Pose:
-        """True pose of ``base_link`` (stands in for localisation)."""
-        pos = self.data.xpos[self.body]
-        mat = self.data.xmat[self.body]
-        return Pose(float(pos[0]), float(pos[1]), math.atan2(mat[3], mat[0]))
+        """The body's pose (the true pose: it stands in for localisation)."""
+        return self.robot.pose
 
     @property
     def position(self) -> np.ndarray:
         """World xy of the rotation centre, m."""
-        return self.data.xpos[self.body][:2].copy()
+        return self.robot.position
 
     @property
     def busy(self) -> bool:
@@ -231,14 +252,14 @@ class Navigator:
     # -- the control tick ----------------------------------------------------------------
     def update(self, t: float | None = None) -> list[NavEvent]:
         """One control tick at time ``t`` (s, default ``data.time``): sense (when due),
-        map, replan, follow, write the wheel ctrl. Returns the events of this tick."""
-        t = float(self.data.time if t is None else t)
+        map, replan, follow, drive the body. Returns the events of this tick."""
+        t = self.robot.time if t is None else float(t)
         dt = 1.0 / self.config.control_hz if self._last_t is None else t - self._last_t
         dt = min(max(dt, 1e-3), 0.2)
         self._last_t = t
         events: list[NavEvent] = []
         pose = self.pose
-        new_laser, new_sonar = self.sensors.poll(self.data)
+        new_laser, new_sonar = self.robot.poll()
         blocker = self._on_laser(pose) if new_laser else None
         if new_sonar:
             self.following.see_sonar(self.sensors.sonar, pose)
@@ -268,7 +289,7 @@ class Navigator:
                 self._give_up(t, pose, events)
             # Only the follower's turns are guarded: a stop (no task, or waiting) is not.
             command = self.following.guard(before, command, pose, dt)
-        self.data.ctrl[self.actuators] = command.wheel_rates()
+        self.robot.drive(command)
         return events
 
     def _on_path(self) -> bool:
@@ -405,11 +426,3 @@ def link(navigators: Sequence[Navigator]) -> None:
     """Make every navigator a peer of the others (one team)."""
     for nav in navigators:
         nav.set_peers(navigators)
-
-
-def _robot_index(prefix: str) -> int:
-    """``k`` of the robot name prefix ``"robot_<k>/"``."""
-    match = re.fullmatch(r"robot_(\d+)/", prefix)
-    if match is None:
-        raise ValueError(f"Navigator: prefix must look like 'robot_<k>/', got {prefix!r}")
-    return int(match.group(1))

@@ -24,7 +24,7 @@ from mjsearch.robot.model import MAX_SPEED_MPS
 if TYPE_CHECKING:
     from mjsearch.perception.camera import CameraConfig
 
-SIMULATORS = ("graph", "full")
+SIMULATORS = ("graph", "full", "planar")
 
 RESULT_NEUTRAL = ("sidecar", "skip_blind_frames")
 """Options that change how fast a run goes, never its result (tests hold them to it):
@@ -53,7 +53,8 @@ class RunConfig:
 
     Attributes:
         world: bundled world name or MJCF path.
-        sim: ``"full"`` (MuJoCo) or ``"graph"`` (region-level durations).
+        sim: ``"full"`` (MuJoCo), ``"planar"`` (kinematic robots on the grid, cameras
+            and laser by ray casting) or ``"graph"`` (region-level durations).
         robots: team size ``N`` (robot ``k`` starts at ``spawn/k``).
         targets: number of targets ``G``.
         seed: seed of the run's one ``numpy.random.Generator`` (≥ 0).
@@ -128,9 +129,7 @@ class RunConfig:
                 raise ConfigError(f"{name} must be true or false, got {getattr(self, name)!r}")
         v = _number(self, "prior_variation")
         if not 0.0 <= v < 1.0:
-            raise ConfigError(
-                f"prior_variation must be in [0, 1) (0.1 … 0.5 in Fig. 5.3), got {v}"
-            )
+            raise ConfigError(f"prior_variation must be in [0, 1) (0.1 … 0.5 in Fig. 5.3), got {v}")
         for name in ("max_time_s", "camera_hz", "video_speed"):
             if not _number(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")

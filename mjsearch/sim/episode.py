@@ -32,7 +32,6 @@ travel times ``sim/team_travel.py``. Collisions are counted at every physics ste
 from __future__ import annotations
 
 import dataclasses
-import enum
 import math
 import time
 from collections.abc import Callable
@@ -45,7 +44,7 @@ from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.sim.config import ConfigError, RunConfig
-from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
+from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
 from mjsearch.sim.lookout import Lookout, view_gate
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.result import Startup
@@ -58,6 +57,7 @@ from mjsearch.sim.search_world import (
 )
 from mjsearch.sim.sensing import InlineSensing, SidecarSensing
 from mjsearch.sim.targets import Target, sample_targets
+from mjsearch.sim.team_tasks import TeamTasks
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.sim.touches import TouchCounter
 from mjsearch.world.attach import attach_robot, robot_prefix
@@ -67,26 +67,6 @@ from mjsearch.world.targets import add_target
 
 CONTROL_HZ = 20.0
 """Navigation (control) rate, Hz."""
-MAX_STUCK = 3
-"""Consecutive stuck reports after which a robot is declared failed."""
-
-
-class TaskPhase(enum.Enum):
-    """Where a robot is in its task: waiting for a decision, travelling to its region's
-    entry, or covering the region."""
-
-    IDLE = "idle"
-    TRAVEL = "travel"
-    COVER = "cover"
-
-
-@dataclass
-class RobotTask:
-    """What the episode has asked robot ``k``'s navigator to do."""
-
-    region: int | None = None
-    phase: TaskPhase = TaskPhase.IDLE
-    stuck: int = 0
 
 
 @dataclass
@@ -210,7 +190,6 @@ class Episode:
         ]
         nav.link(self.navigators)
         self.bases = np.array([nav_k.body for nav_k in self.navigators])  # base_link ids
-        self.tasks = [RobotTask() for _ in range(n)]
         self.distance_m = np.zeros(n)
         self.travel = TeamTravel(self.search, self.navigators)  # t_n^i, called
 
@@ -245,73 +224,19 @@ class Episode:
             map_update=config.map_update,
             detection_prob=config.detection_prob,
         )
-        self._due_failures = list(config.failures)  # (robot, time_s), not yet applied
+        self.team_tasks = TeamTasks(
+            self.coordinator,
+            self.navigators,
+            self.search,
+            self.travel,
+            lambda: float(self.data.time),
+            config.failures,
+            lambda k: self.navigators[k].robot.halt(),
+        )
 
     # ------------------------------------------------------------------ helpers
     def _event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
-        changed = self.coordinator.handle(
-            Event(kind=kind, time=float(self.data.time), robot=robot, **kw), self.travel
-        )
-        self._apply(changed)
-
-    def _apply(self, changed: dict) -> None:
-        for k, region in changed.items():
-            task = self.tasks[k]
-            state = self.coordinator.state(k)
-            if state is RobotState.FAILED:
-                self.navigators[k].stop()
-                task.region, task.phase = None, TaskPhase.IDLE
-                continue
-            if state is RobotState.BUSY:
-                continue
-            if region is None:
-                self.navigators[k].stop()
-                task.region, task.phase = None, TaskPhase.IDLE
-            elif region != task.region or task.phase is TaskPhase.IDLE:
-                plan = self.search.tables.plans[region]
-                self.navigators[k].go_to(*plan.entry)
-                task.region, task.phase = region, TaskPhase.TRAVEL
-
-    def _on_nav(self, k: int, ev) -> None:
-        task = self.tasks[k]
-        if isinstance(ev, nav.Arrived) and task.phase is TaskPhase.TRAVEL:
-            task.stuck = 0
-            region = task.region
-            self._event(EventKind.ENTERED, k, region=region)
-            if self.coordinator.state(k) is RobotState.BUSY:
-                self.navigators[k].run_viewpoints(self.search.tables.plans[region])
-                task.phase = TaskPhase.COVER
-        elif isinstance(ev, nav.CoverageDone) and task.phase is TaskPhase.COVER:
-            task.stuck = 0
-            task.phase = TaskPhase.IDLE
-            self._event(EventKind.COVERED, k, region=task.region)
-        elif isinstance(ev, nav.PathBlocked):
-            self._event(EventKind.PATH_BLOCKED, k)
-        elif isinstance(ev, nav.Stuck | nav.Unreachable):
-            task.stuck += 1
-            if task.stuck >= MAX_STUCK:
-                self._event(EventKind.ROBOT_FAILED, k)
-                return
-            if task.phase is TaskPhase.COVER:
-                self.navigators[k].run_viewpoints(self.search.tables.plans[task.region])
-            elif task.phase is TaskPhase.TRAVEL:
-                self._event(EventKind.PATH_BLOCKED, k)
-                if self.tasks[k].phase is TaskPhase.TRAVEL and not self.navigators[k].busy:
-                    self.navigators[k].go_to(*self.search.tables.plans[task.region].entry)
-
-    def _fail_due(self, t: float) -> None:
-        """Fail every robot whose ``config.failures`` time has come by ``t`` (s): stop
-        its navigator and wheels for good, then tell the coordinator."""
-        due = [(k, when) for k, when in self._due_failures if t + 1e-9 >= when]
-        for k, when in due:
-            self._due_failures.remove((k, when))
-            if self.coordinator.state(k) is RobotState.FAILED or self.coordinator.done:
-                continue
-            navigator = self.navigators[k]
-            navigator.stop()
-            self.data.ctrl[navigator.actuators] = 0.0  # no more update() ramps it down
-            self.tasks[k] = RobotTask()
-            self._event(EventKind.ROBOT_FAILED, k)
+        self.team_tasks.event(kind, robot, **kw)
 
     def _shoot(self) -> None:
         """Every working robot's camera frame, now (read at the next camera tick)."""
@@ -363,18 +288,12 @@ class Episode:
             if t >= self.config.max_time_s:
                 self.coordinator.end(t, "timed_out")
                 break
-            if self._due_failures:
-                self._fail_due(t)
+            if self.team_tasks.due_failures:
+                self.team_tasks.fail_due(t)
                 if self.coordinator.done:  # every robot has failed
                     break
             snapshot = Snapshot(time=t)
-            for k, navigator in enumerate(self.navigators):
-                if self.coordinator.state(k) is RobotState.FAILED:
-                    continue
-                for ev in navigator.update(t):
-                    self._on_nav(k, ev)
-                    if self.coordinator.done:
-                        break
+            self.team_tasks.update(t)
             if self.coordinator.done:
                 break
             self._step()

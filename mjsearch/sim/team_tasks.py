@@ -1,0 +1,146 @@
+"""The coordinator's decisions as navigation tasks, the navigators' reports as events.
+
+Both robot-level simulators (the MuJoCo episode and the planar one) drive their robots
+through this: a decision becomes a trip to the region's entry, arriving there is
+``ENTERED`` and starts the coverage plan's viewpoints, the plan's end is ``COVERED``; a
+replan is ``PATH_BLOCKED``; a robot stuck ``MAX_STUCK`` times in a row, or one whose
+``failures`` time has come, is ``ROBOT_FAILED``. Units: seconds.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from mjsearch.robot import navigator as nav
+from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
+from mjsearch.sim.search_world import SearchWorld
+
+MAX_STUCK = 3
+"""Consecutive stuck reports after which a robot is declared failed."""
+
+
+class TaskPhase(enum.Enum):
+    """Where a robot is in its task: waiting for a decision, travelling to its region's
+    entry, or covering the region."""
+
+    IDLE = "idle"
+    TRAVEL = "travel"
+    COVER = "cover"
+
+
+@dataclass
+class RobotTask:
+    """What robot ``k``'s navigator has been asked to do."""
+
+    region: int | None = None
+    phase: TaskPhase = TaskPhase.IDLE
+    stuck: int = 0
+
+
+class TeamTasks:
+    """The team's tasks between ``coordinator`` and ``navigators``.
+
+    Args:
+        coordinator: the search logic (decisions, map updates).
+        navigators: one per robot (``go_to``, ``run_viewpoints``, ``stop``, ``busy``).
+        search: the world's tables (entries and coverage plans).
+        travel: ``t_n^i`` of the team now (``TeamTravel``).
+        clock: the sim time now, s.
+        failures: ``(robot, time_s)``: robots that fail at those times.
+        halt: stops robot ``k``'s wheels at once (it failed).
+    """
+
+    def __init__(
+        self,
+        coordinator: Coordinator,
+        navigators: Sequence,
+        search: SearchWorld,
+        travel: Callable,
+        clock: Callable[[], float],
+        failures: Sequence[tuple[int, float]] = (),
+        halt: Callable[[int], None] = lambda k: None,
+    ) -> None:
+        self.coordinator = coordinator
+        self.navigators = navigators
+        self.plans = search.tables.plans
+        self.travel = travel
+        self.clock = clock
+        self.halt = halt
+        self.tasks = [RobotTask() for _ in navigators]
+        self.due_failures = list(failures)  # (robot, time_s), not yet applied
+
+    def event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
+        """Tell the coordinator ``kind`` now; turn its decisions into tasks."""
+        changed = self.coordinator.handle(
+            Event(kind=kind, time=self.clock(), robot=robot, **kw), self.travel
+        )
+        self.apply(changed)
+
+    def apply(self, changed: dict) -> None:
+        """Robot → region (or None) decisions into navigation tasks."""
+        for k, region in changed.items():
+            task = self.tasks[k]
+            state = self.coordinator.state(k)
+            if state is RobotState.BUSY:
+                continue
+            if state is RobotState.FAILED or region is None:
+                self.navigators[k].stop()
+                task.region, task.phase = None, TaskPhase.IDLE
+            elif region != task.region or task.phase is TaskPhase.IDLE:
+                self.navigators[k].go_to(*self.plans[region].entry)
+                task.region, task.phase = region, TaskPhase.TRAVEL
+
+    def on_nav(self, k: int, ev) -> None:
+        """Robot ``k``'s navigator reported ``ev``."""
+        task = self.tasks[k]
+        if isinstance(ev, nav.Arrived) and task.phase is TaskPhase.TRAVEL:
+            task.stuck = 0
+            region = task.region
+            self.event(EventKind.ENTERED, k, region=region)
+            if self.coordinator.state(k) is RobotState.BUSY:
+                self.navigators[k].run_viewpoints(self.plans[region])
+                task.phase = TaskPhase.COVER
+        elif isinstance(ev, nav.CoverageDone) and task.phase is TaskPhase.COVER:
+            task.stuck = 0
+            task.phase = TaskPhase.IDLE
+            self.event(EventKind.COVERED, k, region=task.region)
+        elif isinstance(ev, nav.PathBlocked):
+            self.event(EventKind.PATH_BLOCKED, k)
+        elif isinstance(ev, nav.Stuck | nav.Unreachable):
+            task.stuck += 1
+            if task.stuck >= MAX_STUCK:
+                self.event(EventKind.ROBOT_FAILED, k)
+                return
+            if task.phase is TaskPhase.COVER:
+                self.navigators[k].run_viewpoints(self.plans[task.region])
+            elif task.phase is TaskPhase.TRAVEL:
+                self.event(EventKind.PATH_BLOCKED, k)
+                if self.tasks[k].phase is TaskPhase.TRAVEL and not self.navigators[k].busy:
+                    self.navigators[k].go_to(*self.plans[task.region].entry)
+
+    def fail_due(self, t: float) -> None:
+        """Fail every robot whose failure time has come by ``t`` (s): stop its navigator
+        and wheels for good, then tell the coordinator."""
+        due = [(k, when) for k, when in self.due_failures if t + 1e-9 >= when]
+        for k, when in due:
+            self.due_failures.remove((k, when))
+            if self.coordinator.state(k) is RobotState.FAILED or self.coordinator.done:
+                continue
+            self.navigators[k].stop()
+            self.halt(k)  # no more update() ramps it down
+            self.tasks[k] = RobotTask()
+            self.event(EventKind.ROBOT_FAILED, k)
+
+    def update(self, t: float) -> None:
+        """One control tick of every working robot's navigator at ``t`` (s), its reports
+        handled at once (a robot's further reports of the tick are dropped once the
+        search is done)."""
+        for k, navigator in enumerate(self.navigators):
+            if self.coordinator.state(k) is RobotState.FAILED:
+                continue
+            for ev in navigator.update(t):
+                self.on_nav(k, ev)
+                if self.coordinator.done:
+                    break

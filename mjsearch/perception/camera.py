@@ -81,6 +81,18 @@ from mjsearch.perception.detector import (
 
 _R = mujoco.mjtRndFlag
 
+NEAR_CLIP_M = 0.05
+"""Near clip plane of the robots' cameras, m (:func:`set_near_clip`). MuJoCo's default,
+``0.01 × model.stat.extent``, is 0.28–0.60 m in the bundled office worlds: a camera
+that close to a wall rendered the room behind it."""
+
+
+def set_near_clip(model: mujoco.MjModel, near_m: float = NEAR_CLIP_M) -> None:
+    """Put the near clip plane of every camera of ``model`` at ``near_m`` (m), in place
+    (MuJoCo keeps it as a fraction of the model's extent). Set it before the cameras
+    and view gates are made: they read it once."""
+    model.vis.map.znear = near_m / model.stat.extent
+
 
 @dataclass(frozen=True, kw_only=True)
 class CameraConfig:

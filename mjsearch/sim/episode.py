@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from mjsearch.perception.camera import set_near_clip
 from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
@@ -169,6 +170,7 @@ class Episode:
         for k, s in enumerate(self.world.spawns[: self.config.robots]):
             attach_robot(self.spec, k, s.x, s.y, s.yaw)
         self.model = self.spec.compile()
+        set_near_clip(self.model)  # before the cameras and the view gate read it
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))

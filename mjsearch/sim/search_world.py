@@ -15,7 +15,7 @@ from mjsearch.planning.grid import GridMap
 from mjsearch.planning.regions import RegionTables, ViewModel, build_tables, region_graph
 from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.graph import TimeModel
-from mjsearch.sim.targets import TARGET_CLEARANCE_M, Target
+from mjsearch.sim.targets import TARGET_CLEARANCE_M, Target, sample_targets
 from mjsearch.world.errors import WorldError
 from mjsearch.world.palette import TARGET_COLORS
 from mjsearch.world.semantics import World
@@ -201,3 +201,34 @@ def _check_room_for_targets(world: World, floor: tuple[np.ndarray, ...]) -> None
                 f"{TARGET_CLEARANCE_M + TARGET_RADIUS_M:.2f} m from walls, furniture and doors: "
                 "make the region larger or give it prior 0",
             )
+
+
+def run_targets(
+    world: World, search: SearchWorld, config, rng: np.random.Generator
+) -> tuple[list[Target], bool, frozenset[str]]:
+    """A robot-level run's targets (full or planar): the world's fixed ones, or
+    ``config.targets`` drawn from the prior with ``rng`` (the run's first draws);
+    whether they are fixed; and the colours they wear (all the robots know of them).
+
+    Raises:
+        ConfigError: more targets than colours (the cameras tell targets apart by colour).
+    """
+    from mjsearch.sim.config import ConfigError  # sim.config does not import this module
+
+    fixed = fixed_targets(world)
+    if not fixed and config.targets > len(TARGET_COLORS):
+        raise ConfigError(
+            f"targets: a {config.sim} run tells targets apart by colour: at most "
+            f"{len(TARGET_COLORS)} targets, got {config.targets}"
+        )
+    targets = fixed or sample_targets(
+        world.priors,
+        search.floor_points,
+        config.targets,
+        palette_for(config.targets),
+        rng,
+        variation=config.prior_variation,
+        min_separation=TARGET_SEPARATION_M,
+    )
+    colors = [t.color for t in fixed] if fixed else palette_for(config.targets)
+    return targets, bool(fixed), frozenset(colors)

@@ -41,14 +41,19 @@ def _local_half_extents(model: mujoco.MjModel, g: int) -> tuple[np.ndarray, np.n
     return np.array(aabb[:3]), np.array(aabb[3:6])
 
 
-def geom_footprint(model: mujoco.MjModel, data: mujoco.MjData, g: int):
+def geom_footprint(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    g: int,
+    band: tuple[float, float] = (BAND_MIN_Z, BAND_MAX_Z),
+):
     """Footprint of geom ``g`` as ``("disc", cx, cy, r)`` or
-    ``("rect", cx, cy, hx, hy, yaw)``, or None when outside the height band."""
+    ``("rect", cx, cy, hx, hy, yaw)``, or None when outside the height ``band`` (m)."""
     offset, half = _local_half_extents(model, g)
     rot = data.geom_xmat[g].reshape(3, 3)
     centre = data.geom_xpos[g] + rot @ offset
     z_half = np.abs(rot[2]) @ half
-    if centre[2] + z_half < BAND_MIN_Z or centre[2] - z_half > BAND_MAX_Z:
+    if centre[2] + z_half < band[0] or centre[2] - z_half > band[1]:
         return None
     vertical = abs(rot[2, 2]) > 1.0 - 1e-6
     if vertical and model.geom_type[g] in _ROUND:

@@ -23,7 +23,12 @@ from mjsearch.paths import WORLDS_DIR
 from mjsearch.planning.grid import Box, GridMap
 from mjsearch.world.errors import WorldError
 from mjsearch.world.palette import TARGET_COLORS, color_of
-from mjsearch.world.rasterize import footprint_bounds, geom_footprint, grid_from_footprints
+from mjsearch.world.rasterize import (
+    footprint_bounds,
+    geom_footprint,
+    grid_from_footprints,
+    rasterize,
+)
 from mjsearch.world.xml_numbers import check_numbers
 
 PRIOR_TOLERANCE = 1e-6
@@ -153,6 +158,23 @@ class World:
             self._grids[key] = grid_from_footprints(
                 fps, (xmin - pad, ymin - pad, xmax + pad, ymax + pad), resolution, robot_radius
             )
+        return self._grids[key]
+
+    def sight_grid(self, height_m: float, resolution: float = DEFAULT_RESOLUTION_M) -> GridMap:
+        """The obstacles that reach ``height_m`` (m) above the floor, on the cells of
+        :meth:`grid` (not inflated): what blocks a camera's view at that height. The
+        ``obstacle/<k>`` geoms are included (the camera sees what the map does not
+        know). Cached."""
+        key = ("sight", resolution, height_m)
+        if key not in self._grids:
+            geoms = self.obstacle_geoms + self.unknown_obstacle_geoms
+            data = mujoco.MjData(self.model)
+            mujoco.mj_kinematics(self.model, data)
+            band = (height_m, height_m)
+            fps = [fp for g in geoms if (fp := geom_footprint(self.model, data, g, band))]
+            like = self.grid(resolution, robot_radius=0.0)
+            occ = rasterize(fps, like.shape, like.origin, resolution)
+            self._grids[key] = GridMap(like.origin, resolution, occ, 0.0)
         return self._grids[key]
 
     def region_at(self, x: float, y: float) -> int | None:

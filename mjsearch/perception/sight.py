@@ -1,0 +1,150 @@
+"""A camera model without rendering: what the detector would find, by ray casting.
+
+The planar simulator's camera. It matches the rendered one (``perception/camera.py``
+with ``perception/detector.py``) in what decides a detection: the camera's pose
+(mount, pan), its horizontal and vertical field of view and resolution, and the
+detector's smallest blob. For each target (an upright shape of half-width ``radius``
+standing on the floor, ``z_top`` tall):
+
+1. *Horizontal extent.* The target spans the bearings ``β ± asin(radius / d)`` from
+   the optical axis (``d``: horizontal distance from the camera to its centre),
+   clipped to the field of view; on the image that is
+   ``fx · (tan β₂ − tan β₁)`` pixels.
+2. *Line of sight.* ``rays`` rays spread over that span (at sub-interval centres) are
+   cast on the *sight map* (``sight_map``: the obstacles that reach the camera's
+   height; lower furniture is left out) to the target's near side
+   (``d − radius``); the widest run of unblocked rays is the visible part.
+3. *Vertical extent.* From the floor to ``z_top`` at depth ``d − radius``, clipped
+   to the vertical field of view: ``fy · (tan θ_top − tan θ_bottom)`` pixels.
+4. *Seen* when the visible part's width and height are both at least the detector's
+   opening (``open_px``) and their product at least ``min_pixels``.
+
+Colour and lighting are not modelled: the rendered detector finds a visible target's
+colour in every lighting the tests use (``tests/test_detector.py``). Other robots do not
+block the view. Pure NumPy. Units: metres, radians, pixels.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from mjsearch.planning.raycast import RayGrid
+
+
+@dataclass(frozen=True, kw_only=True)
+class CameraModel:
+    """A pinhole camera on a robot, and the detector's thresholds.
+
+    Attributes:
+        width, height: image size, pixels.
+        fovy_rad: vertical field of view (square pixels: ``fx = fy``).
+        height_m: optical centre above the floor.
+        mount_m: the pan axis ahead of the robot's rotation centre.
+        lens_m: the optical centre ahead of the pan axis.
+        pan_rad: the head's pan (left positive).
+        min_pixels: smallest blob the detector keeps.
+        open_px: the detector's opening: narrower blobs are dropped.
+        rays: line-of-sight rays over a target's span.
+    """
+
+    width: int = 320
+    height: int = 240
+    fovy_rad: float = math.radians(45.0)
+    height_m: float = 0.33
+    mount_m: float = 0.1
+    lens_m: float = 0.059
+    pan_rad: float = 0.0
+    min_pixels: int = 20
+    open_px: int = 3
+    rays: int = 9
+
+    @property
+    def focal_px(self) -> float:
+        """``fx = fy``, pixels."""
+        return 0.5 * self.height / math.tan(0.5 * self.fovy_rad)
+
+    @property
+    def hfov_rad(self) -> float:
+        """Horizontal field of view."""
+        return 2.0 * math.atan(0.5 * self.width / self.focal_px)
+
+    def optical_centre(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
+        """World ``(x, y, heading)`` of the optical centre for a robot at ``(x, y, yaw)``."""
+        heading = yaw + self.pan_rad
+        return (
+            x + self.mount_m * math.cos(yaw) + self.lens_m * math.cos(heading),
+            y + self.mount_m * math.sin(yaw) + self.lens_m * math.sin(heading),
+            heading,
+        )
+
+
+class Sight:
+    """What a :class:`CameraModel` sees on one sight map (a :class:`RayGrid` of the
+    obstacles that reach the camera's height)."""
+
+    def __init__(self, sight_map: RayGrid, camera: CameraModel = CameraModel()) -> None:  # noqa: B008
+        self.map = sight_map
+        self.camera = camera
+        self._tan_half_w = 0.5 * camera.width / camera.focal_px
+        self._tan_half_h = 0.5 * camera.height / camera.focal_px
+
+    def blob_pixels(
+        self,
+        pose: tuple[float, float, float],
+        centres: np.ndarray,
+        radius: np.ndarray | float,
+        z_top: np.ndarray | float,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For a robot at ``pose`` (x, y, yaw) and targets at ``centres`` ``(G, 2)``: the
+        visible blob's width and height (pixels) and whether the detector keeps it."""
+        cam = self.camera
+        centres = np.asarray(centres, float).reshape(-1, 2)
+        g = len(centres)
+        radius = np.broadcast_to(np.asarray(radius, float), (g,))
+        z_top = np.broadcast_to(np.asarray(z_top, float), (g,))
+        cx, cy, heading = cam.optical_centre(*pose)
+        rel = centres - (cx, cy)
+        d = np.hypot(rel[:, 0], rel[:, 1])
+        bearing = np.arctan2(rel[:, 1], rel[:, 0]) - heading
+        bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
+        half = np.arcsin(np.clip(radius / np.maximum(d, 1e-9), 0.0, 1.0))
+        half_fov = math.atan(self._tan_half_w)
+        lo = np.maximum(bearing - half, -half_fov)
+        hi = np.minimum(bearing + half, half_fov)
+        width = np.zeros(g)
+        heights = np.zeros(g)
+        front = d - radius
+        candidate = (hi > lo) & (front > 0.05)
+        for i in np.flatnonzero(candidate):
+            full_w = cam.focal_px * (math.tan(hi[i]) - math.tan(lo[i]))
+            top = min((z_top[i] - cam.height_m) / front[i], self._tan_half_h)
+            bottom = max(-cam.height_m / front[i], -self._tan_half_h)
+            heights[i] = cam.focal_px * max(top - bottom, 0.0)
+            if heights[i] < cam.open_px or full_w < cam.open_px:
+                width[i] = full_w
+                continue
+            width[i] = full_w * self._visible_share(cx, cy, heading, lo[i], hi[i], front[i])
+        seen = (width >= cam.open_px) & (heights >= cam.open_px)
+        seen &= width * heights >= cam.min_pixels
+        return width, heights, seen
+
+    def _visible_share(
+        self, cx: float, cy: float, heading: float, lo: float, hi: float, reach: float
+    ) -> float:
+        """Share of the bearings ``[lo, hi]`` (from the optical axis) whose ray is clear
+        for ``reach`` m: the widest run of clear rays, as a share of all of them."""
+        n = self.camera.rays
+        angles = heading + lo + (np.arange(n) + 0.5) / n * (hi - lo)
+        start = np.array([cx, cy])
+        ends = start + reach * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        clear = self.map.clear(start, ends)
+        if clear.all():
+            return 1.0
+        best = run = 0
+        for ok in clear:
+            run = run + 1 if ok else 0
+            best = max(best, run)
+        return best / n

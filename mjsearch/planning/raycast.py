@@ -1,0 +1,70 @@
+"""Ray casting on an occupancy grid: the planar simulator's laser and line of sight.
+
+Rays are sampled every half cell from their start; a ray *hits* at the first sample
+whose cell is occupied. The range reported is that sample's distance less a quarter
+cell (the middle of the last half-cell step), so it is within a quarter cell of the
+true crossing of the cell's edge. Cells off the grid are ``outside``'s value. Pure
+NumPy; grids index ``(row, col)`` with row along +y and col along +x from ``origin``
+(as :class:`~mjsearch.planning.grid.GridMap`). Units: metres, radians.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class RayGrid:
+    """Rays against ``occupied`` (bool ``(rows, cols)``, cells of ``resolution`` m from
+    world ``origin``); off the grid counts as ``outside``."""
+
+    def __init__(
+        self,
+        occupied: np.ndarray,
+        origin: tuple[float, float],
+        resolution: float,
+        outside: bool = True,
+    ) -> None:
+        # One padding cell of ``outside`` round the grid: off-grid samples index it.
+        self._cells = np.pad(np.asarray(occupied, bool), 1, constant_values=outside)
+        self.origin = (float(origin[0]), float(origin[1]))
+        self.resolution = float(resolution)
+        self.step = 0.5 * self.resolution
+
+    def occupied_at(self, xy: np.ndarray) -> np.ndarray:
+        """Per world point ``(..., 2)``: is its cell occupied (``outside`` off the grid)?"""
+        rows, cols = self._cells.shape
+        c = np.floor((xy[..., 0] - self.origin[0]) / self.resolution).astype(np.intp) + 1
+        r = np.floor((xy[..., 1] - self.origin[1]) / self.resolution).astype(np.intp) + 1
+        np.clip(c, 0, cols - 1, out=c)
+        np.clip(r, 0, rows - 1, out=r)
+        return self._cells[r, c]
+
+    def ranges(self, start: np.ndarray, angles: np.ndarray, max_range: float) -> np.ndarray:
+        """Distance (m) from ``start`` (xy) along each of ``angles`` (rad, world) to the
+        first occupied cell; ``inf`` where there is none within ``max_range``."""
+        angles = np.asarray(angles, float)
+        if angles.size == 0:
+            return np.zeros(0)
+        t = np.arange(self.step, max_range + self.step, self.step)
+        dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        pts = np.asarray(start, float)[None, None, :] + dirs[:, None, :] * t[None, :, None]
+        hit = self.occupied_at(pts)
+        first = np.argmax(hit, axis=1)
+        any_hit = hit[np.arange(len(angles)), first]
+        out = np.where(any_hit, t[first] - 0.5 * self.step, np.inf)
+        out[out > max_range] = np.inf
+        return out
+
+    def clear(self, start: np.ndarray, ends: np.ndarray) -> np.ndarray:
+        """Per end point ``(n, 2)``: does the segment from ``start`` reach it without
+        crossing an occupied cell (the end's own cell excluded)?"""
+        ends = np.asarray(ends, float).reshape(-1, 2)
+        if len(ends) == 0:
+            return np.zeros(0, bool)
+        vec = ends - np.asarray(start, float)
+        length = np.hypot(vec[:, 0], vec[:, 1])
+        n = max(int(np.ceil(length.max() / self.step)), 1)
+        frac = (np.arange(n) + 0.5) / n  # n samples per segment, spaced ≤ half a cell
+        pts = start[None, None, :] + vec[:, None, :] * frac[None, :, None]
+        inside = frac[None, :] * length[:, None] <= length[:, None] - self.step
+        return ~np.any(self.occupied_at(pts) & inside, axis=1)

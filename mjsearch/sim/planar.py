@@ -1,0 +1,302 @@
+"""The planar simulator (``--sim planar``): robots on the grid, cameras and laser by ray
+casting, the same search as a full run without physics or rendering.
+
+Between the region-level graph simulator (durations) and full MuJoCo runs, like the
+paper's own Player/Stage set-up. It keeps what a full run does above the physics:
+
+- the same world preparation, targets and obstacles for a seed (the run's generator
+  draws them in the same order), the same coordinator, strategies and events
+  (``sim/team_tasks.py``), the same ``result.json`` schema;
+- each robot's :class:`~mjsearch.robot.navigator.Navigator` (its own map, wavefront
+  routes, coverage viewpoints and sweeps, replanning on laser marks, the team rules,
+  stuck detection) drives a kinematic body (``sim/planar_body.py``) at the follower's
+  nominal speed and turn rate, with its acceleration limits, at ``CONTROL_HZ``;
+- the laser is ray-cast on the true map (the world's obstacles, the unknown boxes of
+  ``--obstacles`` and the targets), so unknown obstacles are found, marked and planned
+  round as in a full run;
+- each camera is :class:`~mjsearch.perception.sight.Sight` on the obstacles that reach
+  the camera's height, at the camera rate, with a full run's confirmation and one
+  camera period of latency (``sim/planar_lookout.py``).
+
+What it leaves out: contact physics (a blocked move is simply not made, and counted
+as a touch), wheel slip, the avoidance filter and turn guard, the sonars, colour and
+lighting, other robots in the camera's view.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from mjsearch.perception.sight import CameraModel, Sight
+from mjsearch.planning.raycast import RayGrid
+from mjsearch.planning.strategies import make_strategy
+from mjsearch.planning.wavefront import DistanceFieldCache, start_session
+from mjsearch.robot import navigator as nav
+from mjsearch.robot.model import CAMERA_FOVY_DEG, CAMERA_HEIGHT_M, ROBOT_RADIUS_M
+from mjsearch.robot.own_map import OwnMap
+from mjsearch.sim.config import RunConfig
+from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
+from mjsearch.sim.obstacles import place_obstacles
+from mjsearch.sim.planar_body import KinematicFollowing, PlanarBody, PlanarLaser
+from mjsearch.sim.planar_lookout import PlanarLookout
+from mjsearch.sim.result import Startup, build_result
+from mjsearch.sim.search_world import TARGET_RADIUS_M, prepare, run_targets
+from mjsearch.sim.targets import Target
+from mjsearch.sim.team_tasks import TeamTasks
+from mjsearch.sim.team_travel import TeamTravel
+from mjsearch.world.rasterize import rasterize
+from mjsearch.world.semantics import World, load_world
+from mjsearch.world.targets import TARGET_HEIGHT_M
+
+CONTROL_HZ = 10.0
+"""Navigation (control) rate of the planar simulator, Hz (the laser's rate)."""
+
+
+class PlanarEpisode:
+    """One planar search run of ``config``; :meth:`run` returns the coordinator's record."""
+
+    def __init__(self, config: RunConfig, startup: Startup | None = None) -> None:
+        startup = startup or Startup()
+        self.config = config
+        startup.stage = "loading the world"
+        self.world: World = load_world(config.world)
+        self.search = prepare(self.world, n_robots=config.robots)
+        config.check_world(len(self.world.regions))
+        startup.world = self.world
+        startup.stage = "placing targets and obstacles"
+        self.rng = np.random.default_rng(config.seed)
+        self.targets, self._fixed, self.mission_colors = run_targets(
+            self.world, self.search, config, self.rng
+        )
+        self.obstacles = place_obstacles(
+            self.search, config.obstacles, self.rng, self.targets, config.robots
+        )
+        startup.stage = "preparing the robots' maps"
+        self._make_robots()
+        self._make_cameras()
+        self._make_coordinator()
+        self.interrupted = False
+        self.wall_time_s = 0.0
+        self.time = 0.0
+
+    # ------------------------------------------------------------------ building
+    def _true_maps(self) -> tuple[RayGrid, RayGrid]:
+        """What the bodies and the laser meet (every obstacle and target at their
+        height), and what blocks the cameras (what reaches the camera's height)."""
+        world, res = self.world, self.search.grid.resolution
+        truth = world.grid(res, robot_radius=ROBOT_RADIUS_M, include_unknown=True)
+        boxes = [("rect", x, y, hx, hy, yaw) for x, y, hx, hy, yaw in self.obstacles]
+        discs = [("disc", t.xy[0], t.xy[1], TARGET_RADIUS_M) for t in self.targets]
+        occ = truth.occupied | rasterize(boxes + discs, truth.shape, truth.origin, res)
+        sight = world.sight_grid(CAMERA_HEIGHT_M, res)
+        seen = sight.occupied | rasterize(boxes, sight.shape, sight.origin, res)
+        return RayGrid(occ, truth.origin, res), RayGrid(seen, sight.origin, res)
+
+    def _unknown_things(self) -> list[tuple[float, float, float]]:
+        """``(x, y, radius)`` of everything the robots' prior map leaves out."""
+        out = [(x, y, math.hypot(hx, hy)) for x, y, hx, hy, _ in self.obstacles]
+        out += [(t.xy[0], t.xy[1], TARGET_RADIUS_M) for t in self.targets]
+        unknown = self.world.grid(
+            self.search.grid.resolution, robot_radius=ROBOT_RADIUS_M, include_unknown=True
+        ).occupied & ~self.search.grid.occupied
+        if unknown.any():  # the world's own obstacle/<k> geoms, cell by cell
+            rows, cols = np.nonzero(unknown)
+            x, y = self.search.grid.cell_to_world(rows, cols)
+            r = self.search.grid.resolution
+            out += [(float(a), float(b), r) for a, b in zip(x, y, strict=True)]
+        return out
+
+    def _make_robots(self) -> None:
+        config, search = self.config, self.search
+        nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=CONTROL_HZ)
+        start_session([search.grid.free])
+        fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
+        self.truth, self.sight_map = self._true_maps()
+        unknown = self._unknown_things()
+        self.bodies: list[PlanarBody] = []
+        self.navigators = []
+        for k, s in enumerate(self.world.spawns[: config.robots]):
+            laser = PlanarLaser(self.truth, unknown, nav_config.laser, nav_config.mark_range_m)
+            body = PlanarBody(k, (s.x, s.y, s.yaw), self.truth, laser)
+            following = KinematicFollowing(OwnMap(search.grid, nav_config), nav_config)
+            self.bodies.append(body)
+            self.navigators.append(
+                nav.Navigator.on_body(body, search.grid, nav_config, fields, following)
+            )
+        for body in self.bodies:
+            body.team = self.bodies
+        nav.link(self.navigators)
+        self.distance_m = np.zeros(config.robots)
+        self.travel = TeamTravel(search, self.navigators)
+
+    def _make_cameras(self) -> None:
+        config = self.config
+        camera = CameraModel(
+            width=config.camera_width,
+            height=config.camera_height,
+            fovy_rad=math.radians(CAMERA_FOVY_DEG),
+            height_m=CAMERA_HEIGHT_M,
+        )
+        self.camera_model = camera
+        # A target stands on the floor: its top is twice its centre's height.
+        if self._fixed:
+            heights = [f.position[2] for f in self.world.fixed_targets]
+        else:
+            heights = [0.5 * TARGET_HEIGHT_M] * len(self.targets)
+        tops = [2.0 * z for z in heights]
+        sights = [Sight(self.sight_map, camera) for _ in range(config.robots)]
+        self.lookout = PlanarLookout(
+            sights,
+            self.targets,
+            np.full(len(self.targets), TARGET_RADIUS_M),
+            np.array(tops),
+            np.array(heights),
+        )
+
+    def _make_coordinator(self) -> None:
+        config = self.config
+        self.coordinator = Coordinator(
+            strategy=make_strategy(config.strategy),
+            prior=self.world.priors,
+            cover=self.search.tables.cover,
+            inter=self.search.tables.inter,
+            n_robots=config.robots,
+            n_targets=len(self.targets),
+            rng=self.rng,
+            time_limit=config.max_time_s,
+            map_update=config.map_update,
+            detection_prob=config.detection_prob,
+        )
+        self.team_tasks = TeamTasks(
+            self.coordinator,
+            self.navigators,
+            self.search,
+            self.travel,
+            lambda: self.time,
+            config.failures,
+            lambda k: self.bodies[k].halt(),
+        )
+
+    # ---------------------------------------------------------------------- run
+    def _working(self, k: int) -> bool:
+        return self.coordinator.state(k) is not RobotState.FAILED
+
+    def _shoot(self) -> None:
+        poses = {
+            k: (b.x, b.y, b.yaw) for k, b in enumerate(self.bodies) if self._working(k)
+        }
+        self.lookout.shoot(self.time, poses)
+
+    def _found(self, k: int, target: Target, t: float) -> None:
+        x, y = self.lookout.found_colors[target.color][2][:2]
+        region = self.world.region_at(float(x), float(y))
+        self.team_tasks.event(EventKind.TARGET_FOUND, k, target=target.index, region=region)
+
+    def run(
+        self,
+        progress: Callable[[float, int, int], None] | None = None,
+        should_stop: Callable[[], bool] | None = None,
+    ) -> dict:
+        """Simulate until every target is found, the time limit, or ``should_stop()``."""
+        start = time.perf_counter()
+        dt = 1.0 / CONTROL_HZ
+        camera_period = 1.0 / self.config.camera_hz
+        next_camera = camera_period
+        tick = 0
+        tasks = self.team_tasks
+        tasks.event(EventKind.START)
+        self._shoot()
+        while not self.coordinator.done:
+            if should_stop is not None and should_stop():
+                self.interrupted = True
+                break
+            t = self.time
+            if t >= self.config.max_time_s:
+                self.coordinator.end(t, "timed_out")
+                break
+            if tasks.due_failures:
+                tasks.fail_due(t)
+                if self.coordinator.done:
+                    break
+            for body in self.bodies:
+                body.time = t
+            tasks.update(t)
+            if self.coordinator.done:
+                break
+            for k, body in enumerate(self.bodies):
+                self.distance_m[k] += body.advance(dt)
+            tick += 1
+            self.time = tick * dt
+            if self.time + 1e-9 >= next_camera:
+                next_camera += camera_period
+                self.lookout.look(self._working, self._found)
+                if self.coordinator.done:
+                    break
+                self._shoot()
+            if progress is not None:
+                progress(
+                    self.time,
+                    len(self.lookout.found_colors),
+                    len(self.coordinator.covered_this_round),
+                )
+        self.wall_time_s = time.perf_counter() - start
+        return self.coordinator.result()
+
+    @property
+    def collisions(self) -> int:
+        """Blocked moves of all robots (``PlanarBody.touches``)."""
+        return sum(b.touches for b in self.bodies)
+
+
+def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
+    """One planar run (``--sim planar``); returns the result dict. ``startup``, when
+    given, is told the step begun (``loading the world`` … ``searching``)."""
+    start = time.perf_counter()
+    startup = startup or Startup()
+    episode = PlanarEpisode(config, startup)
+    startup.stage = "searching"
+    record = episode.run()
+    result = build_result(
+        config=config,
+        world=episode.world,
+        simulator="planar",
+        targets=tuple(episode.targets),
+        record=record,
+        wall_time_s=time.perf_counter() - start,
+        extra=_extra(episode),
+    )
+    estimated = episode.lookout.estimated_positions()
+    for target in result["targets"]:
+        target["estimated_position"] = estimated.get(target["index"])
+    return result
+
+
+def _extra(episode: PlanarEpisode) -> dict:
+    camera = episode.camera_model
+    return {
+        "planar": {
+            "camera": {
+                "width": camera.width,
+                "height": camera.height,
+                "rate_hz": episode.config.camera_hz,
+            },
+            "obstacles": [
+                {"x": x, "y": y, "half_x": hx, "half_y": hy, "yaw": yaw}
+                for x, y, hx, hy, yaw in episode.obstacles
+            ],
+            "control_hz": CONTROL_HZ,
+            "sim_time_s": episode.time,
+            "camera_frames": episode.lookout.frames_taken,
+            "laser_beams_cast": sum(b.sensors.beams_cast for b in episode.bodies),
+        },
+        "distance_m": [float(d) for d in episode.distance_m],
+        "collisions": episode.collisions,
+        "real_time_factor": episode.time / max(episode.wall_time_s, 1e-9),
+    }
+
+

@@ -1,0 +1,222 @@
+"""A robot of the planar simulator: a kinematic body, its laser by ray casting, and the
+path following without physics.
+
+- :class:`PlanarBody` is what a :class:`~mjsearch.robot.navigator.Navigator` drives in
+  place of a MuJoCo robot: a pose integrated exactly as a unicycle from the last
+  command (forward speed and yaw rate, already acceleration-limited by the follower).
+  A move that would bring the body's disc (``BODY_RADIUS_M``) into an obstacle of the
+  *true* map, or into another robot, is not made (a touch): there is no contact
+  physics to push it back.
+- :class:`PlanarLaser` casts the laser's fan (its beams, range, rate and mount) on the
+  true map at the laser's height (``planning/raycast.py``). Only beams towards a thing
+  that is not on the prior map (an unknown obstacle, a target) within the marking
+  range are cast: every other beam ends on a mapped obstacle, which the navigator never
+  marks, and nothing but marking reads the planar laser. The sonars are not simulated
+  (they feed only the avoidance filter, which is left out here).
+- :class:`KinematicFollowing` gives the navigator the pure-pursuit follower without the
+  avoidance filter and turn guard: the robots' plans keep them off walls, and robots
+  give way by the team rules.
+
+Units: metres, seconds, radians.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from mjsearch.planning.raycast import RayGrid
+from mjsearch.robot.follower import Command, PathFollower, Pose
+from mjsearch.robot.model import CHASSIS_HALF_WIDTH_M, WHEEL_WIDTH_M
+from mjsearch.robot.nav_config import NavigatorConfig
+from mjsearch.robot.own_map import OwnMap
+from mjsearch.robot.sensors import LaserConfig, Scan
+
+BODY_RADIUS_M = CHASSIS_HALF_WIDTH_M + WHEEL_WIDTH_M + 0.01
+"""The body's disc for touches: half its width over the wheels (about 0.19 m)."""
+LASER_MOUNT_M = 0.1925
+"""The laser ahead of the rotation centre (``models/p3dx/p3dx.xml``)."""
+
+
+class PlanarBody:
+    """Robot ``index`` at ``pose`` (x, y, yaw); touches against ``truth`` (a RayGrid of
+    the true obstacles at the body's height) and the other bodies of ``team``."""
+
+    def __init__(
+        self, index: int, pose: tuple[float, float, float], truth: RayGrid, laser: PlanarLaser
+    ) -> None:
+        self.index = index
+        self.x, self.y, self.yaw = (float(v) for v in pose)
+        self.truth = truth
+        self.sensors = laser
+        self.team: Sequence[PlanarBody] = ()
+        self.command = Command(0.0, 0.0)
+        self.time = 0.0
+        self.touches = 0
+        self.touching = False
+        self.halted = False
+
+    @property
+    def pose(self) -> Pose:
+        return Pose(self.x, self.y, self.yaw)
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([self.x, self.y])
+
+    def poll(self) -> tuple[bool, bool]:
+        """The laser where due (no sonars): ``(laser, sonar)`` sampled."""
+        return self.sensors.poll(self.time, self.pose), False
+
+    def drive(self, command: Command) -> None:
+        self.command = command
+
+    def halt(self) -> None:
+        """Stop for good (a failed robot)."""
+        self.command = Command(0.0, 0.0)
+        self.halted = True
+
+    def advance(self, dt: float) -> float:
+        """Move on by ``dt`` s under the last command; the distance moved, m."""
+        v, w = (0.0, 0.0) if self.halted else (self.command.v, self.command.omega)
+        if v == 0.0 and w == 0.0:
+            return 0.0
+        yaw = self.yaw
+        if abs(w) < 1e-9:
+            x, y = self.x + v * dt * math.cos(yaw), self.y + v * dt * math.sin(yaw)
+        else:
+            r = v / w
+            x = self.x + r * (math.sin(yaw + w * dt) - math.sin(yaw))
+            y = self.y - r * (math.cos(yaw + w * dt) - math.cos(yaw))
+        moved = math.hypot(x - self.x, y - self.y)
+        if moved > 0.0 and self._blocked(x, y):
+            if not self.touching:
+                self.touches += 1
+            self.touching = True
+            self.yaw = _wrap(yaw + w * dt)  # turning in place stays possible
+            return 0.0
+        self.touching = False
+        self.x, self.y, self.yaw = x, y, _wrap(yaw + w * dt)
+        return moved
+
+    def _blocked(self, x: float, y: float) -> bool:
+        """Would the disc at (x, y) meet a true obstacle or come closer to another body
+        than before while within two radii of it?"""
+        for other in self.team:
+            if other is self:
+                continue
+            d_new = math.hypot(x - other.x, y - other.y)
+            if d_new < 2 * BODY_RADIUS_M and d_new < math.hypot(self.x - other.x, self.y - other.y):
+                return True
+        r = BODY_RADIUS_M
+        ring = np.array([[x + r * c, y + r * s] for c, s in _RING] + [[x, y]])
+        return bool(self.truth.occupied_at(ring).any())
+
+
+_RING = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, 2.0 * math.pi, 12, endpoint=False)]
+
+
+class PlanarLaser:
+    """The laser of ``config`` on ``truth`` (a RayGrid of the true obstacles at the
+    laser's height), cast only towards ``unknown`` things ``(x, y, radius)`` within
+    ``reach_m`` (the navigator's marking range)."""
+
+    def __init__(
+        self,
+        truth: RayGrid,
+        unknown: Sequence[tuple[float, float, float]],
+        config: LaserConfig,
+        reach_m: float,
+    ) -> None:
+        self.truth = truth
+        self.unknown = np.asarray(unknown, float).reshape(-1, 3)
+        self.config = config
+        self.reach_m = reach_m
+        self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
+        self.laser: Scan | None = None
+        self.sonar: Scan | None = None
+        self._next = -math.inf
+        self.scans = 0
+        self.beams_cast = 0
+
+    def poll(self, t: float, pose: Pose) -> bool:
+        """Scan at the laser's rate; True when a new scan was taken."""
+        if t < self._next - 1e-9:
+            return False
+        period = 1.0 / self.config.rate_hz
+        self._next = self._next + period if self._next + period > t + 1e-9 else t + period
+        self.laser = self.scan(t, pose)
+        self.scans += 1
+        return True
+
+    def scan(self, t: float, pose: Pose) -> Scan:
+        """The beams that point at an unknown thing within reach, cast now."""
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
+        beams = self._beams_towards_unknown(origin, pose.yaw)
+        bearings = pose.yaw + self.fan[beams]
+        ranges = self.truth.ranges(origin, bearings, self.config.range_m)
+        self.beams_cast += len(beams)
+        hit = np.isfinite(ranges)
+        ranges = np.where(hit, ranges, self.config.range_m)
+        dirs = np.stack([np.cos(bearings), np.sin(bearings)], axis=1)
+        points = origin + dirs * ranges[:, None]
+        points[~hit] = np.nan
+        return Scan(
+            time=float(t),
+            origins=np.broadcast_to(origin, (len(beams), 2)).copy(),
+            bearings=(bearings + math.pi) % (2.0 * math.pi) - math.pi,
+            ranges=ranges,
+            hit=hit,
+            points=points,
+            geoms=np.full(len(beams), -1),
+            max_range=self.config.range_m,
+        )
+
+    def _beams_towards_unknown(self, origin: np.ndarray, yaw: float) -> np.ndarray:
+        if len(self.unknown) == 0:
+            return np.zeros(0, dtype=int)
+        rel = self.unknown[:, :2] - origin
+        d = np.hypot(rel[:, 0], rel[:, 1])
+        near = d < self.reach_m + self.unknown[:, 2]
+        if not near.any():
+            return np.zeros(0, dtype=int)
+        rel, d, radius = rel[near], d[near], self.unknown[near, 2]
+        centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
+        ratio = np.minimum(radius / np.maximum(d, 1e-9), 1.0)
+        half = np.where(d > radius, np.arcsin(ratio), math.pi)
+        step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
+        off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
+        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + step, axis=0))
+
+
+class KinematicFollowing:
+    """The navigator's following part on the planar simulator: the path follower with
+    its acceleration limits, no avoidance filter, no turn guard."""
+
+    def __init__(self, own_map: OwnMap, config: NavigatorConfig) -> None:
+        self.own_map = own_map
+        self.follower = PathFollower(config.follower)
+        self.avoidance = None
+
+    def see_laser(self, scan: Scan, pose: Pose) -> np.ndarray:
+        """Per hit of ``scan``: is it on the map?"""
+        return self.own_map.is_known(scan.points[scan.hit])
+
+    def see_sonar(self, scan: Scan, pose: Pose) -> None:
+        """No sonars on the planar simulator."""
+
+    def drive(self, pose: Pose, dt: float) -> Command:
+        return self.follower.step(pose, dt)
+
+    def rest(self, dt: float) -> Command:
+        return self.follower.limit(0.0, 0.0, dt)
+
+    def guard(self, before: Command, command: Command, pose: Pose, dt: float) -> Command:
+        return command
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi

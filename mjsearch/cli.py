@@ -247,6 +247,8 @@ _RUN_FIELDS = {
     "map_update": "map_update",
     "detection_prob": "detection_prob",
     "robot_speed": "robot_speeds",
+    "robot_fov": "robot_fov_deg",
+    "robot_camera_hz": "robot_camera_hz",
 }
 
 
@@ -683,8 +685,23 @@ def _add_strategy_options(run, d) -> None:
         "--robot-speed",
         metavar="V,V",
         help="heterogeneous team: each robot's speed, m/s, one per robot (e.g. 0.5,0.3), "
-        "in (0, 1.2]; its travel and coverage take nominal/V times as long; graph "
-        "simulator only for now (default: all at the nominal 0.5)",
+        "in (0, 1.2]; it drives at it (full, planar) and its travel and coverage take "
+        "nominal/V times as long; not with --obstacles on --sim graph "
+        "(default: all at the nominal 0.5)",
+    )
+    run.add_argument(
+        "--robot-fov",
+        metavar="DEG,DEG",
+        help="each robot's camera's horizontal field of view, deg, one per robot (e.g. "
+        "57.8,90), in (0, 180); full and planar runs (default: all 57.8, the P3DX "
+        "camera's fovy 45 at 320x240)",
+    )
+    run.add_argument(
+        "--robot-camera-hz",
+        metavar="HZ,HZ",
+        help="each robot's camera rate, Hz, one per robot (e.g. 5,2.5): --camera-hz "
+        "divided by a whole number m, the robot then takes a frame every m-th camera "
+        "tick; full and planar runs (default: all at --camera-hz)",
     )
     run.add_argument(
         "--out",

@@ -61,9 +61,16 @@ def _comparable(rows: list[dict]) -> list[dict]:
 
 
 def test_bundled_experiments_have_the_paper_grids():
-    assert bundled_experiments() == ["coordination", "fig5_2", "fig5_3", "fig5_4"]
+    names = ["coordination", "fig5_2", "fig5_3", "fig5_4", "planar_agreement"]
+    assert bundled_experiments() == names
     counts = {name: len(load_experiment(name).runs()) for name in bundled_experiments()}
-    assert counts == {"fig5_2": 735, "fig5_3": 525, "fig5_4": 105, "coordination": 1260}
+    assert counts == {
+        "fig5_2": 735,
+        "fig5_3": 525,
+        "fig5_4": 105,
+        "coordination": 1260,
+        "planar_agreement": 120,
+    }
     fig5_3 = load_experiment("fig5_3")
     assert fig5_3.worlds == ("office_10",)
     assert fig5_3.prior_variations == (0.1, 0.2, 0.3, 0.4, 0.5)

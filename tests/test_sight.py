@@ -9,14 +9,13 @@ target in the rendered frame" (a detection of its colour placed within
 
 from __future__ import annotations
 
-import mjsearch  # noqa: F401  (MUJOCO_GL=egl before MuJoCo loads its GL bindings)
-
 import math
 
 import mujoco
 import numpy as np
 import pytest
 
+import mjsearch  # noqa: F401  (MUJOCO_GL=egl before MuJoCo loads its GL bindings)
 from mjsearch.perception.camera import Camera, CameraConfig, set_near_clip
 from mjsearch.perception.detector import detect
 from mjsearch.perception.sight import CameraModel, Sight
@@ -117,3 +116,29 @@ def test_seen_agrees_with_the_rendered_detector(cases) -> None:
     assert agree / len(cases) >= 0.95, (agree, len(cases), misses)
     # Not a trivial agreement: many poses see the target and many do not.
     assert both >= 0.25 * len(cases) and neither >= 0.25 * len(cases), (both, neither)
+
+
+def test_a_camera_near_a_wall_does_not_see_through_it() -> None:
+    """office_25: a robot 0.3 m from the wall of room_07 facing it, a target inside the
+    room. With MuJoCo's default near plane (1 % of the extent, 0.42 m here) the camera
+    rendered the room behind the wall and found the target; clipped at
+    ``NEAR_CLIP_M`` it sees the wall, as the camera model does."""
+    world = load_world("office_25")
+    spec = world.spec()
+    attach_robot(spec, 0, 5.40, 6.92, 0.2)
+    add_target(spec, 0, "green", 8.475, 7.375)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+
+    def greens() -> int:
+        with Camera(model, CameraConfig()) as camera:
+            frame = camera.capture(data, CAM)
+        return sum(d.color == "green" for d in detect(frame.rgb, frame.depth, frame.camera))
+
+    assert greens() == 1  # the default clip plane
+    set_near_clip(model)
+    assert greens() == 0
+    grid = world.sight_grid(CAMERA_HEIGHT_M)
+    sight = Sight(RayGrid(grid.occupied, grid.origin, grid.resolution))
+    assert not sight.blob_pixels((5.40, 6.92, 0.2), np.array([[8.475, 7.375]]), 0.15, 0.5)[2][0]

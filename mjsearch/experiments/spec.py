@@ -17,6 +17,9 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
                                           # run of the grid; K below each `robots`)
     map_update = "reset"                  # "reset" (eq. 3.3) or "bayes"
     detection_prob = 1.0                  # P in (0, 1]: graph finds, bayes map
+    robot_speeds = [0.5, 0.3]             # heterogeneous team, one value per robot
+    robot_fov_deg = [57.8, 90.0]          # (then `robots` holds one team size):
+    robot_camera_hz = [5.0, 2.5]          # m/s, horizontal deg, Hz (camera.hz / m)
 
     [[strategies]]                        # one table per strategy of the grid
     label = "DPE exclusive"               # how reports name it (unique)
@@ -38,7 +41,8 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
 
 The grid is worlds × strategies × robots × targets × prior variations ×
 obstacles × seeds; ``failures`` (a list, yet no axis), ``map_update`` and
-``detection_prob`` hold for every run of the grid (``RunConfig``). Defaults are
+``detection_prob`` hold for every run of the grid (``RunConfig``), as do the
+per-robot ``robot_speeds``, ``robot_fov_deg`` and ``robot_camera_hz``. Defaults are
 ``RunConfig``'s, except that a batch records no MCAP and no video unless the file
 asks for them, and runs without the sidecar (on two cores a second process per run
 costs more than it gains; measured in the README). A bad file gets one
@@ -60,6 +64,8 @@ from mjsearch.sim.config import ConfigError, RunConfig
 
 BUNDLED_PACKAGE = "mjsearch.experiments.bundled"
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+PER_ROBOT_KEYS = ("robot_speeds", "robot_fov_deg", "robot_camera_hz")
+"""Keys of one value per robot (``RunConfig``'s fields of the same names)."""
 _TOP_KEYS = {
     "name",
     "description",
@@ -74,6 +80,7 @@ _TOP_KEYS = {
     "failures",
     "map_update",
     "detection_prob",
+    *PER_ROBOT_KEYS,
     "strategies",
     "camera",
     "outputs",
@@ -239,6 +246,16 @@ def parse_experiment(text: str, source: str, folder: Path | None = None) -> Expe
     robots = _axis(data, "robots", int, [defaults.robots], source)
     if "failures" in data:  # checked against the largest team here, each team in runs()
         base_fields["robots"] = max(robots)
+    per_robot = [key for key in PER_ROBOT_KEYS if key in data]
+    for key in per_robot:
+        base_fields[key] = data[key]
+    if per_robot:
+        if len(robots) != 1:
+            raise ExperimentError(
+                f"{source}: {per_robot[0]} holds one value per robot: give robots one "
+                f"team size, not {list(robots)}"
+            )
+        base_fields["robots"] = robots[0]
     base_fields.update(_table(data, "camera", _CAMERA_KEYS, source))
     base_fields.update(_table(data, "outputs", {k: k for k in _OUTPUT_KEYS}, source))
     try:

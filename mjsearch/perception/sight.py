@@ -106,29 +106,30 @@ class Sight:
         radius = np.broadcast_to(np.asarray(radius, float), (g,))
         z_top = np.broadcast_to(np.asarray(z_top, float), (g,))
         cx, cy, heading = cam.optical_centre(*pose)
-        rel = centres - (cx, cy)
-        d = np.hypot(rel[:, 0], rel[:, 1])
-        bearing = np.arctan2(rel[:, 1], rel[:, 0]) - heading
-        bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
-        half = np.arcsin(np.clip(radius / np.maximum(d, 1e-9), 0.0, 1.0))
+        width, heights, seen = np.zeros(g), np.zeros(g), np.zeros(g, bool)
         half_fov = math.atan(self._tan_half_w)
-        lo = np.maximum(bearing - half, -half_fov)
-        hi = np.minimum(bearing + half, half_fov)
-        width = np.zeros(g)
-        heights = np.zeros(g)
-        front = d - radius
-        candidate = (hi > lo) & (front > 0.05)
-        for i in np.flatnonzero(candidate):
-            full_w = cam.focal_px * (math.tan(hi[i]) - math.tan(lo[i]))
-            top = min((z_top[i] - cam.height_m) / front[i], self._tan_half_h)
-            bottom = max(-cam.height_m / front[i], -self._tan_half_h)
-            heights[i] = cam.focal_px * max(top - bottom, 0.0)
-            if heights[i] < cam.open_px or full_w < cam.open_px:
+        f, open_px = cam.focal_px, cam.open_px
+        for i, ((tx, ty), r, top_m) in enumerate(
+            zip(centres.tolist(), radius.tolist(), z_top.tolist(), strict=True)
+        ):
+            d = math.hypot(tx - cx, ty - cy)
+            front = d - r
+            if front <= 0.05:
+                continue
+            bearing = (math.atan2(ty - cy, tx - cx) - heading + math.pi) % (2 * math.pi) - math.pi
+            half = math.asin(min(r / d, 1.0))
+            lo, hi = max(bearing - half, -half_fov), min(bearing + half, half_fov)
+            if hi <= lo:
+                continue
+            full_w = f * (math.tan(hi) - math.tan(lo))
+            top = min((top_m - cam.height_m) / front, self._tan_half_h)
+            bottom = max(-cam.height_m / front, -self._tan_half_h)
+            heights[i] = f * max(top - bottom, 0.0)
+            if heights[i] < open_px or full_w < open_px:
                 width[i] = full_w
                 continue
-            width[i] = full_w * self._visible_share(cx, cy, heading, lo[i], hi[i], front[i])
-        seen = (width >= cam.open_px) & (heights >= cam.open_px)
-        seen &= width * heights >= cam.min_pixels
+            width[i] = full_w * self._visible_share(cx, cy, heading, lo, hi, front)
+            seen[i] = width[i] >= open_px and width[i] * heights[i] >= cam.min_pixels
         return width, heights, seen
 
     def _visible_share(

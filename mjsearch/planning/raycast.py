@@ -10,6 +10,8 @@ NumPy; grids index ``(row, col)`` with row along +y and col along +x from ``orig
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -29,6 +31,13 @@ class RayGrid:
         self.origin = (float(origin[0]), float(origin[1]))
         self.resolution = float(resolution)
         self.step = 0.5 * self.resolution
+
+    def occupied_xy(self, x: float, y: float) -> bool:
+        """Is the cell of the world point ``(x, y)`` occupied? (One point, no arrays.)"""
+        rows, cols = self._cells.shape
+        c = min(max(int(math.floor((x - self.origin[0]) / self.resolution)) + 1, 0), cols - 1)
+        r = min(max(int(math.floor((y - self.origin[1]) / self.resolution)) + 1, 0), rows - 1)
+        return bool(self._cells[r, c])
 
     def occupied_at(self, xy: np.ndarray) -> np.ndarray:
         """Per world point ``(..., 2)``: is its cell occupied (``outside`` off the grid)?"""

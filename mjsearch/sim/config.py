@@ -35,6 +35,8 @@ KEY_OMITS_AT_DEFAULT: dict[str, Any] = {
     "map_update": "reset",
     "detection_prob": 1.0,
     "robot_speeds": (),
+    "robot_fov_deg": (),
+    "robot_camera_hz": (),
 }
 """Fields newer than the committed ``runs.csv`` tables, and their defaults: while a field
 has its default, :meth:`RunConfig.to_dict` (so ``result.json``, a table's ``config``
@@ -83,8 +85,15 @@ class RunConfig:
             (a full run's camera decides what it finds).
         robot_speeds: heterogeneous team: robot ``k``'s speed (m/s, one per robot, in
             (0, ``MAX_SPEED_MPS``]); its travel and coverage durations are the nominal
-            ones times nominal / speed. Empty: every robot at the nominal speed.
-            Graph simulator only, without obstacles, for now.
+            ones times nominal / speed, and a full or planar run's robot drives at it
+            (``sim/heterogeneous.py``). Empty: every robot at the nominal speed. The
+            graph simulator takes no obstacles with it yet.
+        robot_fov_deg: robot ``k``'s camera's horizontal field of view (deg, one per
+            robot, in (0, 180)); empty: the P3DX camera's (fovy 45°, 57.8° horizontal
+            at 320 × 240). Full and planar runs.
+        robot_camera_hz: robot ``k``'s camera rate (Hz, one per robot): ``camera_hz``
+            divided by a whole number ``m_k``; it takes a frame every ``m_k``-th camera
+            tick. Empty: every robot at ``camera_hz``. Full and planar runs.
     """
 
     world: str = "office_25"
@@ -108,6 +117,8 @@ class RunConfig:
     map_update: str = "reset"
     detection_prob: float = 1.0
     robot_speeds: tuple[float, ...] = ()
+    robot_fov_deg: tuple[float, ...] = ()
+    robot_camera_hz: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, str) or not self.world:
@@ -144,13 +155,18 @@ class RunConfig:
             raise ConfigError(f"{exc} (--detection-prob)") from None
         object.__setattr__(self, "detection_prob", p)
         object.__setattr__(self, "robot_speeds", parse_robot_speeds(self.robot_speeds, self))
+        object.__setattr__(self, "robot_fov_deg", parse_robot_fov(self.robot_fov_deg, self))
+        object.__setattr__(
+            self, "robot_camera_hz", parse_robot_camera_hz(self.robot_camera_hz, self)
+        )
 
     def to_dict(self) -> dict:
         """JSON-ready, every option included (what :meth:`from_dict` reads), except the
         fields of ``KEY_OMITS_AT_DEFAULT`` while they have their default value."""
         data = dataclasses.asdict(self)
         data["failures"] = [[k, t] for k, t in self.failures]
-        data["robot_speeds"] = list(self.robot_speeds)
+        for name in ("robot_speeds", "robot_fov_deg", "robot_camera_hz"):
+            data[name] = list(getattr(self, name))
         for name, default in KEY_OMITS_AT_DEFAULT.items():
             if getattr(self, name) == default:
                 del data[name]
@@ -211,35 +227,112 @@ def parse_robot_speeds(value: Any, config: RunConfig) -> tuple[float, ...]:
 
     Raises:
         ConfigError: a bad number or count, a speed out of range, or speeds on a run they
-            are not implemented for yet (``--sim full``, ``--obstacles``).
+            are not implemented for yet (``--sim graph`` with ``--obstacles``).
     """
     where = "robot_speeds (--robot-speed)"
+    speeds = _per_robot(
+        value,
+        config,
+        where,
+        ("speed", "speeds", "m/s"),
+        lambda x: 0.0 < x <= MAX_SPEED_MPS,
+        f"(0, {MAX_SPEED_MPS}] m/s (the P3DX top speed)",
+    )
+    if speeds and config.sim == "graph" and config.obstacles:
+        raise ConfigError(
+            f"{where} does not work with --obstacles on --sim graph yet (use --sim full)"
+        )
+    return speeds
+
+
+def parse_robot_fov(value: Any, config: RunConfig) -> tuple[float, ...]:
+    """``robot_fov_deg`` (``--robot-fov``) as a tuple of degrees: empty, or one
+    horizontal field of view per robot in (0, 180); a string may hold them
+    comma-separated.
+
+    Raises:
+        ConfigError: a bad number or count, an angle out of range, or a graph run (it
+            has no cameras).
+    """
+    where = "robot_fov_deg (--robot-fov)"
+    fovs = _per_robot(
+        value,
+        config,
+        where,
+        ("field of view", "fields of view", "deg"),
+        lambda x: 0.0 < x < 180.0,
+        "(0, 180) deg (horizontal)",
+    )
+    _cameras_only(fovs, config, where)
+    return fovs
+
+
+def parse_robot_camera_hz(value: Any, config: RunConfig) -> tuple[float, ...]:
+    """``robot_camera_hz`` (``--robot-camera-hz``) as a tuple of Hz: empty, or one rate
+    per robot, each ``camera_hz`` divided by a whole number (robot ``k`` then takes
+    the frame of every ``camera_hz / rate``-th camera tick); a string may hold them
+    comma-separated.
+
+    Raises:
+        ConfigError: a bad number or count, a rate that does not divide ``camera_hz``,
+            or a graph run (it has no cameras).
+    """
+    where = "robot_camera_hz (--robot-camera-hz)"
+    top = config.camera_hz
+    rates = _per_robot(
+        value,
+        config,
+        where,
+        ("rate", "rates", "Hz"),
+        lambda x: 0.0 < x <= top,
+        f"(0, {top:g}] Hz (--camera-hz)",
+    )
+    for hz in rates:
+        m = top / hz
+        if abs(m - round(m)) > 1e-6 * m:
+            raise ConfigError(
+                f"{where}: {hz:g} Hz is not --camera-hz {top:g} divided by a whole number "
+                f"(e.g. {top:g}, {top / 2:g}, {top / 3:g}); change it or --camera-hz"
+            )
+    _cameras_only(rates, config, where)
+    return rates
+
+
+def _per_robot(
+    value: Any,
+    config: RunConfig,
+    where: str,
+    words: tuple[str, str, str],
+    ok: Any,
+    bounds: str,
+) -> tuple[float, ...]:
+    """A per-robot field as a tuple of floats: empty, or one number per robot, each
+    ``ok``; a string may hold them comma-separated. ``words``: the value's name, its
+    plural and its unit."""
+    one, many, unit = words
     if isinstance(value, str):
         value = [v for v in value.split(",") if v.strip()]
     if not isinstance(value, list | tuple):
-        raise ConfigError(f"{where}: give one speed (m/s) per robot, got {value!r}")
-    speeds = []
+        raise ConfigError(f"{where}: give one {one} ({unit}) per robot, got {value!r}")
+    out = []
     for v in value:
         try:
             x = float(v)
         except (TypeError, ValueError):
-            raise ConfigError(f"{where}: {v!r} is not a speed in m/s") from None
-        if isinstance(v, bool) or not 0.0 < x <= MAX_SPEED_MPS:
-            raise ConfigError(
-                f"{where}: {v!r} must be in (0, {MAX_SPEED_MPS}] m/s (the P3DX top speed)"
-            )
-        speeds.append(x)
-    if not speeds:
-        return ()
-    if len(speeds) != config.robots:
+            raise ConfigError(f"{where}: {v!r} is not a {one} in {unit}") from None
+        if isinstance(v, bool) or not ok(x):
+            raise ConfigError(f"{where}: {v!r} must be in {bounds}")
+        out.append(x)
+    if out and len(out) != config.robots:
         raise ConfigError(
-            f"{where}: {len(speeds)} speeds for {config.robots} robots; give one per robot"
+            f"{where}: {len(out)} {many} for {config.robots} robots; give one per robot"
         )
-    if config.sim != "graph":
-        raise ConfigError(f"{where} is graph-only for now (--sim graph), not --sim {config.sim}")
-    if config.obstacles:
-        raise ConfigError(f"{where} does not work with --obstacles yet")
-    return tuple(speeds)
+    return tuple(out)
+
+
+def _cameras_only(values: tuple[float, ...], config: RunConfig, where: str) -> None:
+    if values and config.sim == "graph":
+        raise ConfigError(f"{where} needs cameras: --sim full or planar, not --sim graph")
 
 
 def parse_failures(value: Any, robots: int) -> tuple[tuple[int, float], ...]:

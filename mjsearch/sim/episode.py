@@ -46,6 +46,13 @@ from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.sim.config import ConfigError, RunConfig
 from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
+from mjsearch.sim.heterogeneous import (
+    camera_every,
+    navigator_configs,
+    planner_tables,
+    robot_fovy_deg,
+    speed_scale,
+)
 from mjsearch.sim.lookout import Lookout, view_gate
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.result import Startup
@@ -61,7 +68,7 @@ from mjsearch.sim.targets import Target, sample_targets
 from mjsearch.sim.team_tasks import TeamTasks
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.sim.touches import TouchCounter
-from mjsearch.world.attach import attach_robot, robot_prefix
+from mjsearch.world.attach import attach_robot, robot_prefix, set_camera_fovy
 from mjsearch.world.palette import TARGET_COLORS
 from mjsearch.world.semantics import World, load_world
 from mjsearch.world.targets import add_target
@@ -176,24 +183,32 @@ class Episode:
         self.substeps = max(1, round(1.0 / (CONTROL_HZ * self.model.opt.timestep)))
 
     def _make_robots(self) -> None:
-        """A navigator per robot on the prior map, linked as a team; their tasks."""
+        """A navigator per robot on the prior map, linked as a team; their tasks. A
+        heterogeneous team (``sim/heterogeneous.py``): each robot's own speed and camera
+        field of view (set in the spec and the compiled model before the cameras start),
+        its travel times divided by its own speed."""
         n = self.config.robots
         control_hz = 1.0 / (self.substeps * self.model.opt.timestep)
         nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=control_hz)
+        nav_configs = navigator_configs(self.config, nav_config)
+        for k, fovy in enumerate(robot_fovy_deg(self.config)):
+            if fovy is not None:
+                set_camera_fovy(self.spec, self.model, k, fovy)
         # What earlier runs of this process planned must not steer this one: the state
         # of a fresh process (only the prior map prepared, no fields kept).
         start_session([self.search.grid.free])
         fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
         self.navigators = [
             nav.Navigator(
-                self.model, self.data, robot_prefix(k), self.search.grid, nav_config, fields
+                self.model, self.data, robot_prefix(k), self.search.grid, nav_configs[k], fields
             )
             for k in range(n)
         ]
         nav.link(self.navigators)
         self.bases = np.array([nav_k.body for nav_k in self.navigators])  # base_link ids
         self.distance_m = np.zeros(n)
-        self.travel = TeamTravel(self.search, self.navigators)  # t_n^i, called
+        self.speed_scale = speed_scale(self.config, self.search.tables.view.speed_mps)
+        self.travel = TeamTravel(self.search, self.navigators, self.speed_scale)  # t_n^i
 
     def _make_sensing(self) -> None:
         """Cameras, detector and recorder (here or in the sidecar), and the robots' eyes
@@ -210,15 +225,18 @@ class Episode:
             self.targets,
             self.mission_colors,
             view_gate(self.model, self.camera) if skip else None,
+            camera_every(config),
         )
 
     def _make_coordinator(self) -> None:
         config = self.config
+        tables = self.search.tables  # per robot (N, J), (N, J, J) with robot_speeds
+        cover, inter = planner_tables(tables.cover, tables.inter, self.speed_scale)
         self.coordinator = Coordinator(
             strategy=make_strategy(config.strategy),
             prior=self.world.priors,
-            cover=self.search.tables.cover,
-            inter=self.search.tables.inter,
+            cover=cover,
+            inter=inter,
             n_robots=config.robots,
             n_targets=len(self.targets),
             rng=self.rng,

@@ -9,6 +9,11 @@ no detections, as drawing them would. A confirmed colour counts when the
 mission's targets wear it; the referee then matches it to the true target of
 that colour within ``FIND_MATCH_M``, else it is a *false find*: recorded,
 rejected by that robot's confirmer, never counted as found.
+
+Camera rates per robot (``RunConfig.robot_camera_hz``, ``sim/heterogeneous.py``):
+:meth:`Lookout.shoot` is called at every camera tick, and robot ``k`` takes a frame
+at ticks ``0, m_k, 2 m_k, …`` (``every[k] = m_k``; all 1 by default); its frame is
+read at the next tick, as every other.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from mjsearch.perception.camera import CameraConfig
 from mjsearch.perception.confirm import Confirmed, Confirmer
 from mjsearch.perception.view_gate import ViewGate
 from mjsearch.robot.model import CAMERA
+from mjsearch.sim.heterogeneous import shoots_at
 from mjsearch.sim.targets import Target
 from mjsearch.world.attach import robot_prefix
 
@@ -50,6 +56,8 @@ class Lookout:
         targets: the true targets (the referee's, never the robots').
         mission_colors: the colours the mission's targets wear (what robots know).
         gate: a view gate, or None to draw every frame.
+        every: per robot, the camera ticks from one of its frames to the next (None:
+            a frame at every tick).
     """
 
     def __init__(
@@ -61,6 +69,7 @@ class Lookout:
         targets: list[Target],
         mission_colors: frozenset[str],
         gate: ViewGate | None,
+        every: list[int] | None = None,
     ) -> None:
         self.data = data
         self.sensing = sensing
@@ -73,15 +82,26 @@ class Lookout:
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
         """Colour → (robot, sim time s, estimated position) of each target found."""
         self.false_finds: list[dict] = []
+        self.every = [1] * n_robots if every is None else [int(m) for m in every]
+        if len(self.every) != n_robots or min(self.every) < 1:
+            raise ValueError(f"every must hold one whole number >= 1 per robot, got {every}")
         self.frames_taken = 0
         self.frames_drawn = 0
+        self.frames_by_robot = [0] * n_robots
+        """Frames taken per robot (drawn or not)."""
+        self._tick = 0  # camera ticks so far (the next shoot's)
         self._shot: list[int] = []  # robots whose frames the last camera tick took
 
     def shoot(self, robots: list[int]) -> None:
-        """Take the frames of ``robots`` in the state as it is now; their detections are
-        read at the next camera tick (:meth:`look`)."""
-        self._shot = list(robots)
-        views = [(k, self.camera_names[k]) for k in robots]
+        """A camera tick: take the frames of those of ``robots`` whose camera is due
+        (``every``) in the state as it is now; their detections are read at the next
+        camera tick (:meth:`look`)."""
+        due = shoots_at(self.every, self._tick)
+        self._tick += 1
+        self._shot = [k for k in robots if due[k]]
+        for k in self._shot:
+            self.frames_by_robot[k] += 1
+        views = [(k, self.camera_names[k]) for k in self._shot]
         if self.gate is not None:  # a blind frame would detect nothing: not drawn
             views = [v for v in views if self.gate.may_see(self.data, self.camera_ids[v[0]])]
         self.sensing.shoot(self.data, views)

@@ -41,6 +41,14 @@ from mjsearch.robot.model import CAMERA_FOVY_DEG, CAMERA_HEIGHT_M, ROBOT_RADIUS_
 from mjsearch.robot.own_map import OwnMap
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
+from mjsearch.sim.heterogeneous import (
+    camera_every,
+    navigator_configs,
+    planner_tables,
+    robot_fovy_deg,
+    shoots_at,
+    speed_scale,
+)
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.planar_body import KinematicFollowing, PlanarBody, PlanarLaser
 from mjsearch.sim.planar_lookout import PlanarLookout
@@ -97,42 +105,56 @@ class PlanarEpisode:
         seen = sight.occupied | rasterize(boxes, sight.shape, sight.origin, res)
         return RayGrid(occ, truth.origin, res), RayGrid(seen, sight.origin, res)
 
-    def _unknown_things(self) -> list[tuple[float, float, float]]:
-        """``(x, y, radius)`` of everything the robots' prior map leaves out."""
+    def _unknown_things(self) -> tuple[list[tuple[float, float, float]], list[np.ndarray]]:
+        """``(x, y, radius)`` of everything the robots' prior map leaves out, and points
+        round each (its outline, for ``PlanarLaser``)."""
         out = [(x, y, math.hypot(hx, hy)) for x, y, hx, hy, _ in self.obstacles]
+        outlines = [_box_outline(*box) for box in self.obstacles]
         out += [(t.xy[0], t.xy[1], TARGET_RADIUS_M) for t in self.targets]
-        unknown = self.world.grid(
-            self.search.grid.resolution, robot_radius=ROBOT_RADIUS_M, include_unknown=True
-        ).occupied & ~self.search.grid.occupied
+        outlines += [_disc_outline(*t.xy, TARGET_RADIUS_M) for t in self.targets]
+        unknown = (
+            self.world.grid(
+                self.search.grid.resolution, robot_radius=ROBOT_RADIUS_M, include_unknown=True
+            ).occupied
+            & ~self.search.grid.occupied
+        )
         if unknown.any():  # the world's own obstacle/<k> geoms, cell by cell
             rows, cols = np.nonzero(unknown)
             x, y = self.search.grid.cell_to_world(rows, cols)
             r = self.search.grid.resolution
-            out += [(float(a), float(b), r) for a, b in zip(x, y, strict=True)]
-        return out
+            for a, b in zip(x, y, strict=True):
+                out.append((float(a), float(b), r))
+                outlines.append(_box_outline(float(a), float(b), r / 2, r / 2, 0.0))
+        return out, outlines
 
     def _make_robots(self) -> None:
         config, search = self.config, self.search
         nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=CONTROL_HZ)
+        nav_configs = navigator_configs(config, nav_config)  # a heterogeneous team's speeds
         start_session([search.grid.free])
         fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
         self.truth, self.sight_map = self._true_maps()
-        unknown = self._unknown_things()
+        unknown, outlines = self._unknown_things()
         self.bodies: list[PlanarBody] = []
         self.navigators = []
         for k, s in enumerate(self.world.spawns[: config.robots]):
-            laser = PlanarLaser(self.truth, unknown, nav_config.laser, nav_config.mark_range_m)
+            laser = PlanarLaser(
+                self.truth, unknown, outlines, nav_config.laser, nav_config.mark_range_m
+            )
             body = PlanarBody(k, (s.x, s.y, s.yaw), self.truth, laser)
-            following = KinematicFollowing(OwnMap(search.grid, nav_config), nav_config)
+            own_map = OwnMap(search.grid, nav_config)
+            laser.known = own_map.is_known
+            following = KinematicFollowing(own_map, nav_configs[k])
             self.bodies.append(body)
             self.navigators.append(
-                nav.Navigator.on_body(body, search.grid, nav_config, fields, following)
+                nav.Navigator.on_body(body, search.grid, nav_configs[k], fields, following)
             )
         for body in self.bodies:
             body.team = self.bodies
         nav.link(self.navigators)
         self.distance_m = np.zeros(config.robots)
-        self.travel = TeamTravel(search, self.navigators)
+        self.speed_scale = speed_scale(config, search.tables.view.speed_mps)
+        self.travel = TeamTravel(search, self.navigators, self.speed_scale)
 
     def _make_cameras(self) -> None:
         config = self.config
@@ -149,7 +171,13 @@ class PlanarEpisode:
         else:
             heights = [0.5 * TARGET_HEIGHT_M] * len(self.targets)
         tops = [2.0 * z for z in heights]
-        sights = [Sight(self.sight_map, camera) for _ in range(config.robots)]
+        sights = [
+            Sight(self.sight_map, camera)
+            if fovy is None
+            else Sight(self.sight_map, dataclasses.replace(camera, fovy_rad=math.radians(fovy)))
+            for fovy in robot_fovy_deg(config)
+        ]
+        self.camera_every = camera_every(config)
         self.lookout = PlanarLookout(
             sights,
             self.targets,
@@ -159,12 +187,13 @@ class PlanarEpisode:
         )
 
     def _make_coordinator(self) -> None:
-        config = self.config
+        config, tables = self.config, self.search.tables
+        cover, inter = planner_tables(tables.cover, tables.inter, self.speed_scale)
         self.coordinator = Coordinator(
             strategy=make_strategy(config.strategy),
             prior=self.world.priors,
-            cover=self.search.tables.cover,
-            inter=self.search.tables.inter,
+            cover=cover,
+            inter=inter,
             n_robots=config.robots,
             n_targets=len(self.targets),
             rng=self.rng,
@@ -186,10 +215,11 @@ class PlanarEpisode:
     def _working(self, k: int) -> bool:
         return self.coordinator.state(k) is not RobotState.FAILED
 
-    def _shoot(self) -> None:
-        poses = {
-            k: (b.x, b.y, b.yaw) for k, b in enumerate(self.bodies) if self._working(k)
-        }
+    def _shoot(self, camera_tick: int) -> None:
+        """The frames of the working robots whose camera is due at ``camera_tick``."""
+        due = shoots_at(self.camera_every, camera_tick)
+        bodies = enumerate(self.bodies)
+        poses = {k: (b.x, b.y, b.yaw) for k, b in bodies if due[k] and self._working(k)}
         self.lookout.shoot(self.time, poses)
 
     def _found(self, k: int, target: Target, t: float) -> None:
@@ -207,10 +237,10 @@ class PlanarEpisode:
         dt = 1.0 / CONTROL_HZ
         camera_period = 1.0 / self.config.camera_hz
         next_camera = camera_period
-        tick = 0
+        tick = camera_tick = 0
         tasks = self.team_tasks
         tasks.event(EventKind.START)
-        self._shoot()
+        self._shoot(camera_tick)
         while not self.coordinator.done:
             if should_stop is not None and should_stop():
                 self.interrupted = True
@@ -234,10 +264,11 @@ class PlanarEpisode:
             self.time = tick * dt
             if self.time + 1e-9 >= next_camera:
                 next_camera += camera_period
+                camera_tick += 1
                 self.lookout.look(self._working, self._found)
                 if self.coordinator.done:
                     break
-                self._shoot()
+                self._shoot(camera_tick)
             if progress is not None:
                 progress(
                     self.time,
@@ -251,6 +282,34 @@ class PlanarEpisode:
     def collisions(self) -> int:
         """Blocked moves of all robots (``PlanarBody.touches``)."""
         return sum(b.touches for b in self.bodies)
+
+
+def _disc_outline(x: float, y: float, r: float, n: int = 16) -> np.ndarray:
+    a = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    return np.stack([x + r * np.cos(a), y + r * np.sin(a)], axis=1)
+
+
+def _box_outline(x: float, y: float, hx: float, hy: float, yaw: float) -> np.ndarray:
+    """Points every 5 cm or so along the rectangle's edges, world xy."""
+    nx, ny = max(int(2 * hx / 0.05), 1), max(int(2 * hy / 0.05), 1)
+    u = np.concatenate(
+        [
+            np.linspace(-hx, hx, nx + 1),
+            np.full(ny + 1, hx),
+            np.linspace(-hx, hx, nx + 1),
+            np.full(ny + 1, -hx),
+        ]
+    )
+    v = np.concatenate(
+        [
+            np.full(nx + 1, -hy),
+            np.linspace(-hy, hy, ny + 1),
+            np.full(nx + 1, hy),
+            np.linspace(-hy, hy, ny + 1),
+        ]
+    )
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.stack([x + c * u - s * v, y + s * u + c * v], axis=1)
 
 
 def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
@@ -292,11 +351,10 @@ def _extra(episode: PlanarEpisode) -> dict:
             "control_hz": CONTROL_HZ,
             "sim_time_s": episode.time,
             "camera_frames": episode.lookout.frames_taken,
+            "camera_frames_by_robot": episode.lookout.frames_by_robot,
             "laser_beams_cast": sum(b.sensors.beams_cast for b in episode.bodies),
         },
         "distance_m": [float(d) for d in episode.distance_m],
         "collisions": episode.collisions,
         "real_time_factor": episode.time / max(episode.wall_time_s, 1e-9),
     }
-
-

@@ -102,7 +102,7 @@ class PlanarBody:
         return moved
 
     def _blocked(self, x: float, y: float) -> bool:
-        """Would the disc at (x, y) meet a true obstacle or come closer to another body
+        """Would the disc at (x, y) meet a true obstacle, or come closer to another body
         than before while within two radii of it?"""
         for other in self.team:
             if other is self:
@@ -111,8 +111,8 @@ class PlanarBody:
             if d_new < 2 * BODY_RADIUS_M and d_new < math.hypot(self.x - other.x, self.y - other.y):
                 return True
         r = BODY_RADIUS_M
-        ring = np.array([[x + r * c, y + r * s] for c, s in _RING] + [[x, y]])
-        return bool(self.truth.occupied_at(ring).any())
+        occupied = self.truth.occupied_xy
+        return occupied(x, y) or any(occupied(x + r * c, y + r * s) for c, s in _RING)
 
 
 _RING = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, 2.0 * math.pi, 12, endpoint=False)]
@@ -121,17 +121,24 @@ _RING = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, 2.0 * math.pi, 12,
 class PlanarLaser:
     """The laser of ``config`` on ``truth`` (a RayGrid of the true obstacles at the
     laser's height), cast only towards ``unknown`` things ``(x, y, radius)`` within
-    ``reach_m`` (the navigator's marking range)."""
+    ``reach_m`` (the navigator's marking range) whose ``outlines`` (world xy points
+    round each) are not all on the robot's map yet (``known``, per point): a beam that
+    ends on a known outline marks nothing."""
 
     def __init__(
         self,
         truth: RayGrid,
         unknown: Sequence[tuple[float, float, float]],
+        outlines: Sequence[np.ndarray],
         config: LaserConfig,
         reach_m: float,
     ) -> None:
         self.truth = truth
         self.unknown = np.asarray(unknown, float).reshape(-1, 3)
+        self.outlines = list(outlines)
+        self.known = None  # per-point map test, set once the robot's map exists
+        self._settled = [False] * len(self.unknown)  # outline all on the map
+        self._things = [tuple(map(float, row)) for row in self.unknown]
         self.config = config
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
@@ -176,14 +183,21 @@ class PlanarLaser:
         )
 
     def _beams_towards_unknown(self, origin: np.ndarray, yaw: float) -> np.ndarray:
-        if len(self.unknown) == 0:
+        ox, oy = float(origin[0]), float(origin[1])
+        near = [
+            i
+            for i, (x, y, r) in enumerate(self._things)
+            if math.hypot(x - ox, y - oy) < self.reach_m + r and not self._settled[i]
+        ]
+        if self.known is not None:
+            for i in near:
+                self._settled[i] = bool(self.known(self.outlines[i]).all())
+            near = [i for i in near if not self._settled[i]]
+        if not near:
             return np.zeros(0, dtype=int)
-        rel = self.unknown[:, :2] - origin
+        rel = self.unknown[near, :2] - origin
         d = np.hypot(rel[:, 0], rel[:, 1])
-        near = d < self.reach_m + self.unknown[:, 2]
-        if not near.any():
-            return np.zeros(0, dtype=int)
-        rel, d, radius = rel[near], d[near], self.unknown[near, 2]
+        radius = self.unknown[near, 2]
         centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
         ratio = np.minimum(radius / np.maximum(d, 1e-9), 1.0)
         half = np.where(d > radius, np.arcsin(ratio), math.pi)

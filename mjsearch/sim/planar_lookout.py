@@ -43,6 +43,7 @@ class PlanarLookout:
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
         self.false_finds: list[dict] = []
         self.frames_taken = 0
+        self.frames_by_robot = [0] * len(self.sights)
         self._shot: list[tuple[int, list[Detection]]] = []
         self._shot_time = 0.0
 
@@ -61,6 +62,7 @@ class PlanarLookout:
                 for j in np.flatnonzero(seen):
                     detections.append(self._detection(int(idx[j]), w[j] * h[j]))
             self._shot.append((k, detections))
+            self.frames_by_robot[k] += 1
         self.frames_taken += len(poses)
 
     def _detection(self, i: int, pixels: float) -> Detection:

@@ -5,11 +5,10 @@ from __future__ import annotations
 import dataclasses
 import time
 
-import numpy as np
-
 from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.graph import EpisodeResult, run_episode
+from mjsearch.sim.heterogeneous import speed_scale
 from mjsearch.sim.obstacles import obstacle_terrain, place_obstacles
 from mjsearch.sim.result import Startup, build_result
 from mjsearch.sim.search_world import (
@@ -29,7 +28,8 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
     after the targets, ``place_obstacles``), so both runs of a configuration share
     targets and obstacles; the robots do not know them (``ObstacleTerrain``).
     ``config.failures``, ``map_update`` and ``detection_prob`` go to ``run_episode``;
-    ``config.robot_speeds`` scale each robot's durations (``TimeModel.speed_scale``).
+    ``config.robot_speeds`` scale each robot's durations (``TimeModel.speed_scale``,
+    from ``sim/heterogeneous.py``).
     """
     world = search_world.world
 
@@ -38,9 +38,8 @@ def graph_episode(search_world: SearchWorld, config: RunConfig) -> EpisodeResult
         return obstacle_terrain(search_world, boxes, config.robots)
 
     model = search_world.time_model(config.robots)
-    if config.robot_speeds:  # heterogeneous team: robot k's durations × nominal / speed
-        nominal = search_world.tables.view.speed_mps
-        scale = np.array([nominal / v for v in config.robot_speeds])
+    scale = speed_scale(config, search_world.tables.view.speed_mps)
+    if scale is not None:  # heterogeneous team: robot k's durations × nominal / speed
         model = dataclasses.replace(model, speed_scale=scale)
     return run_episode(
         model,

@@ -20,16 +20,20 @@ class TeamTravel:
     world's precomputed fields, since marks that never blocked a path do not change
     the shortest paths' lengths enough to matter for a decision. Either way a robot
     whose centre lies in its map's C-space band (open floor near a wall) is timed
-    from the nearest free cell, plus the distance to it.
+    from the nearest free cell, plus the distance to it. Each robot's path lengths are
+    divided by its own speed: the tables' nominal times times ``scale[k]`` (nominal /
+    its speed, ``heterogeneous.speed_scale``).
 
     Args:
         search: the world's tables.
         navigators: the team's navigators (``position``, ``replans``, ``grid``).
+        scale: ``(N,)`` factor on each robot's times; None: all at the nominal speed.
     """
 
-    def __init__(self, search: SearchWorld, navigators) -> None:
+    def __init__(self, search: SearchWorld, navigators, scale: np.ndarray | None = None) -> None:
         self.tables = search.tables
         self.navigators = navigators
+        self.scale = None if scale is None else [float(x) for x in scale]
         grid, plans = search.grid, self.tables.plans
         self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
         self._fields: dict = {}  # (robot, replans, cell) → path lengths to the entries
@@ -55,4 +59,6 @@ class TeamTravel:
                 self._fields[key] = field[entries[:, 0], entries[:, 1]]
             offset = math.dist((x, y), grid.cell_to_world(*cell))
             rows.append((self._fields[key] + offset) / tables.view.speed_mps)
+        if self.scale is not None:  # robot k's own speed: nominal times × nominal / v_k
+            rows = [row * s for row, s in zip(rows, self.scale, strict=True)]
         return np.stack(rows)

@@ -50,7 +50,7 @@ from mjsearch.sim.heterogeneous import (
     speed_scale,
 )
 from mjsearch.sim.obstacles import place_obstacles
-from mjsearch.sim.planar_body import KinematicFollowing, PlanarBody, PlanarLaser
+from mjsearch.sim.planar_body import KinematicFollowing, PlanarBody, PlanarLaser, body_reach
 from mjsearch.sim.planar_lookout import PlanarLookout
 from mjsearch.sim.result import Startup, build_result
 from mjsearch.sim.search_world import TARGET_RADIUS_M, prepare, run_targets
@@ -103,6 +103,7 @@ class PlanarEpisode:
         occ = truth.occupied | rasterize(boxes + discs, truth.shape, truth.origin, res)
         sight = world.sight_grid(CAMERA_HEIGHT_M, res)
         seen = sight.occupied | rasterize(boxes, sight.shape, sight.origin, res)
+        self.reach = body_reach(occ, truth.origin, res)
         return RayGrid(occ, truth.origin, res), RayGrid(seen, sight.origin, res)
 
     def _unknown_things(self) -> tuple[list[tuple[float, float, float]], list[np.ndarray]]:
@@ -141,7 +142,7 @@ class PlanarEpisode:
             laser = PlanarLaser(
                 self.truth, unknown, outlines, nav_config.laser, nav_config.mark_range_m
             )
-            body = PlanarBody(k, (s.x, s.y, s.yaw), self.truth, laser)
+            body = PlanarBody(k, (s.x, s.y, s.yaw), self.reach, laser)
             own_map = OwnMap(search.grid, nav_config)
             laser.known = own_map.is_known
             following = KinematicFollowing(own_map, nav_configs[k])

@@ -26,6 +26,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from scipy import ndimage
 
 from mjsearch.planning.raycast import RayGrid
 from mjsearch.robot.follower import Command, PathFollower, Pose
@@ -41,15 +42,16 @@ LASER_MOUNT_M = 0.1925
 
 
 class PlanarBody:
-    """Robot ``index`` at ``pose`` (x, y, yaw); touches against ``truth`` (a RayGrid of
-    the true obstacles at the body's height) and the other bodies of ``team``."""
+    """Robot ``index`` at ``pose`` (x, y, yaw); touches against ``reach`` (a RayGrid of
+    the cells whose centre lies within ``BODY_RADIUS_M`` of a true obstacle:
+    :func:`body_reach`) and the other bodies of ``team``."""
 
     def __init__(
-        self, index: int, pose: tuple[float, float, float], truth: RayGrid, laser: PlanarLaser
+        self, index: int, pose: tuple[float, float, float], reach: RayGrid, laser: PlanarLaser
     ) -> None:
         self.index = index
         self.x, self.y, self.yaw = (float(v) for v in pose)
-        self.truth = truth
+        self.reach = reach
         self.sensors = laser
         self.team: Sequence[PlanarBody] = ()
         self.command = Command(0.0, 0.0)
@@ -110,12 +112,14 @@ class PlanarBody:
             d_new = math.hypot(x - other.x, y - other.y)
             if d_new < 2 * BODY_RADIUS_M and d_new < math.hypot(self.x - other.x, self.y - other.y):
                 return True
-        r = BODY_RADIUS_M
-        occupied = self.truth.occupied_xy
-        return occupied(x, y) or any(occupied(x + r * c, y + r * s) for c, s in _RING)
+        return self.reach.occupied_xy(x, y)
 
 
-_RING = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, 2.0 * math.pi, 12, endpoint=False)]
+def body_reach(occupied: np.ndarray, origin, resolution: float) -> RayGrid:
+    """Where the body's centre may not be: cells within ``BODY_RADIUS_M`` of an occupied
+    cell's centre (``occupied``: the true obstacles, cells of ``resolution`` m)."""
+    free = ndimage.distance_transform_edt(~occupied) * resolution
+    return RayGrid(free <= BODY_RADIUS_M, origin, resolution)
 
 
 class PlanarLaser:
@@ -163,6 +167,8 @@ class PlanarLaser:
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
         beams = self._beams_towards_unknown(origin, pose.yaw)
+        if len(beams) == 0:
+            return _no_beams(t, self.config.range_m)
         bearings = pose.yaw + self.fan[beams]
         ranges = self.truth.ranges(origin, bearings, self.config.range_m)
         self.beams_cast += len(beams)
@@ -204,6 +210,21 @@ class PlanarLaser:
         step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
         off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
         return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + step, axis=0))
+
+
+def _no_beams(t: float, max_range: float) -> Scan:
+    """A scan of no beams (nothing unknown in reach)."""
+    empty = np.zeros(0)
+    return Scan(
+        time=float(t),
+        origins=np.zeros((0, 2)),
+        bearings=empty,
+        ranges=empty,
+        hit=np.zeros(0, bool),
+        points=np.zeros((0, 2)),
+        geoms=np.zeros(0, int),
+        max_range=max_range,
+    )
 
 
 class KinematicFollowing:

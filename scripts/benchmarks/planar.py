@@ -1,0 +1,80 @@
+"""Planar section: the planar simulator's speed (issue targets: an office_25 run at
+≥ 200× real time on one core; the planar Fig. 5.2 sweep, 735 runs, in ≤ 10 min on two
+cores).
+
+The real-time factor is sim time over the wall time of the search itself (the world's
+tables prepared beforehand, as a batch worker keeps them). The sweep's time is
+estimated from a sample: every cell of Fig. 5.2 (7 worlds × RS/PB/DPE) at a few seeds,
+run in this one process, scaled to 35 seeds and divided by two cores (worlds prepared
+once per worker, as the batch does; the preparation is counted).
+"""
+
+from __future__ import annotations
+
+import time
+
+from benchmarks import row
+from mjsearch.planning.strategies import StrategyConfig
+from mjsearch.sim.config import RunConfig
+from mjsearch.sim.planar import PlanarEpisode
+from mjsearch.sim.search_world import prepare
+from mjsearch.world.semantics import load_world
+
+FIG5_2_WORLDS = (
+    "office_06",
+    "office_10",
+    "office_15",
+    "office_20",
+    "office_25",
+    "office_30",
+    "office_40",
+)
+
+
+def _episode_rtf(world: str, name: str, seed: int) -> tuple[float, float]:
+    """(real-time factor of the search, its wall time s) of one planar run."""
+    config = RunConfig(world=world, sim="planar", seed=seed, strategy=StrategyConfig(name=name))
+    episode = PlanarEpisode(config)
+    start = time.perf_counter()
+    episode.run()
+    wall = time.perf_counter() - start
+    return episode.time / wall, wall
+
+
+def run(quick: bool) -> list[dict]:
+    prepare(load_world("office_25"), n_robots=2)
+    rows = []
+    for name in ("RS", "PB", "DPE"):
+        rtf = [_episode_rtf("office_25", name, seed)[0] for seed in range(1 if quick else 3)]
+        rows.append(
+            row(
+                f"planar office_25 {name}: sim time / wall time",
+                min(rtf),
+                "x",
+                ">= 200",
+                f"slowest of seeds 0-{len(rtf) - 1}; one core",
+            )
+        )
+    seeds = 1 if quick else 2
+    start = time.perf_counter()
+    for world in FIG5_2_WORLDS:
+        prepare(load_world(world), n_robots=2)
+        for name in ("RS", "PB", "DPE"):
+            for seed in range(seeds):
+                config = RunConfig(
+                    world=world, sim="planar", seed=seed, strategy=StrategyConfig(name=name)
+                )
+                PlanarEpisode(config).run()
+    sample_s = time.perf_counter() - start
+    estimate_min = sample_s * 35 / seeds / 2 / 60
+    rows.append(
+        row(
+            "planar Fig. 5.2 sweep (735 runs), two cores",
+            estimate_min,
+            "min",
+            "<= 10",
+            f"estimated from {21 * seeds} runs (seeds 0-{seeds - 1} of every cell) in "
+            f"{sample_s:.0f} s on one core",
+        )
+    )
+    return rows

@@ -28,6 +28,8 @@ from mjsearch.experiments.stats import bootstrap_ci, pair_by_seed
 
 TOLERANCE = 0.10
 """A fast simulator agrees with full physics in a cell when its mean is within 10 %."""
+RUN_TOLERANCE = 0.05
+"""A run agrees with the full run of its seed when its search time is within 5 %."""
 FAST = ("planar", "graph")
 
 
@@ -69,6 +71,7 @@ def compare(folder: Path) -> list[dict]:
             row[f"{sim}_ratio"] = ratio
             row[f"{sim}_ci"] = list(ci) if ci else None
             row[f"{sim}_agrees"] = abs(ratio - 1.0) <= TOLERANCE
+            row[f"{sim}_runs_close"] = int(np.sum(np.abs(fast - ref) <= RUN_TOLERANCE * ref))
         rows.append(row)
     return rows
 
@@ -85,8 +88,9 @@ def _markdown(rows: list[dict], folder: Path) -> str:
         "Runs: " + "; ".join(f"{sim} at {', '.join(c)}" for sim, c in commits.items()) + ".",
         f"Report made at {project_commit()} by `scripts/full_vs_planar.py`.",
         "",
-        "| world | strategy | seeds | full | planar | planar / full | graph | graph / full |",
-        "|---|---|---|---|---|---|---|---|",
+        "| world | strategy | seeds | full | planar | planar / full | runs within 5 % | graph "
+        "| graph / full | runs within 5 % |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         cells = []
@@ -96,6 +100,7 @@ def _markdown(rows: list[dict], folder: Path) -> str:
             cells += [
                 f"{r[f'{sim}_mean_s']:.1f}",
                 f"{r[f'{sim}_ratio']:.2f} [{lo:.2f}, {hi:.2f}]{mark}",
+                str(r[f"{sim}_runs_close"]),
             ]
         lines.append(
             f"| {r['world']} | {r['strategy']} | {r['seeds']} | {r['full_mean_s']:.1f} | "
@@ -105,7 +110,12 @@ def _markdown(rows: list[dict], folder: Path) -> str:
     for sim in FAST:
         n = sum(r[f"{sim}_agrees"] for r in rows)
         lines.append("")
-        lines.append(f"{sim}: {n} of {len(rows)} cells within {TOLERANCE:.0%} of full physics.")
+        close = sum(r[f"{sim}_runs_close"] for r in rows)
+        seeds = sum(r["seeds"] for r in rows)
+        lines.append(
+            f"{sim}: {n} of {len(rows)} cells within {TOLERANCE:.0%} of full physics; "
+            f"{close} of {seeds} runs within {RUN_TOLERANCE:.0%} of the full run of their seed."
+        )
     return "\n".join(lines) + "\n"
 
 

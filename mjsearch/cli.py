@@ -712,21 +712,24 @@ def _add_strategy_options(run, d) -> None:
 
 def _add_full_run_options(run, d) -> None:
     """``mjsearch run``: the full run's cameras, outputs and live view."""
-    full = run.add_argument_group("full run (--sim full)")
-    full.add_argument(
+    robots = run.add_argument_group(
+        "cameras and obstacles (--sim full and planar; --obstacles on the graph too)"
+    )
+    robots.add_argument(
         "--camera-hz", type=positive_float, help=f"camera rate, Hz (default {d.camera_hz:g})"
     )
-    full.add_argument(
+    robots.add_argument(
         "--camera-size",
         type=image_size,
         metavar="WxH",
         help=f"camera image size, pixels (default {d.camera_width}x{d.camera_height})",
     )
-    full.add_argument(
+    robots.add_argument(
         "--obstacles",
         type=non_negative_int,
         help=f"boxes placed at random, unknown to the robots' map (default {d.obstacles})",
     )
+    full = run.add_argument_group("full run outputs (--sim full)")
     full.add_argument(
         "--video",
         action=argparse.BooleanOptionalAction,

@@ -41,35 +41,26 @@ import mujoco
 import numpy as np
 
 from mjsearch.perception.camera import set_near_clip
-from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
-from mjsearch.sim.config import ConfigError, RunConfig
-from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
+from mjsearch.sim.config import RunConfig
+from mjsearch.sim.coordinator import EventKind, RobotState
 from mjsearch.sim.heterogeneous import (
     camera_every,
     navigator_configs,
-    planner_tables,
     robot_fovy_deg,
     speed_scale,
 )
 from mjsearch.sim.lookout import Lookout, view_gate
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.result import Startup
-from mjsearch.sim.search_world import (
-    TARGET_SEPARATION_M,
-    SearchWorld,
-    fixed_targets,
-    palette_for,
-    prepare,
-)
+from mjsearch.sim.search_world import SearchWorld, prepare, run_targets
 from mjsearch.sim.sensing import InlineSensing, SidecarSensing
-from mjsearch.sim.targets import Target, sample_targets
-from mjsearch.sim.team_tasks import TeamTasks
+from mjsearch.sim.targets import Target
+from mjsearch.sim.team_tasks import TeamTasks, make_coordinator
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.sim.touches import TouchCounter
 from mjsearch.world.attach import attach_robot, robot_prefix, set_camera_fovy
-from mjsearch.world.palette import TARGET_COLORS
 from mjsearch.world.semantics import World, load_world
 from mjsearch.world.targets import add_target
 
@@ -135,30 +126,12 @@ class Episode:
         self.world: World = load_world(config.world)
         self.search: SearchWorld = prepare(self.world, n_robots=config.robots)
         config.check_world(len(self.world.regions))
-        n_colors = len(TARGET_COLORS)
-        if config.targets > n_colors and not self.world.fixed_targets:
-            raise ConfigError(
-                f"targets: a full run tells targets apart by colour: at most {n_colors} "
-                f"targets, got {config.targets}"
-            )
 
     def _place_targets(self) -> None:
         """The world's fixed targets, or ``config.targets`` drawn from the prior."""
-        config = self.config
-        fixed = fixed_targets(self.world)
-        self.targets: list[Target] = fixed or sample_targets(
-            self.world.priors,
-            self.search.floor_points,
-            config.targets,
-            palette_for(config.targets),
-            self.rng,
-            variation=config.prior_variation,
-            min_separation=TARGET_SEPARATION_M,
+        self.targets, self._fixed_targets, self.mission_colors = run_targets(
+            self.world, self.search, self.config, self.rng
         )
-        self._fixed_targets = bool(fixed)
-        # The colours the mission's targets wear: all that the robots know of them.
-        colors = [t.color for t in fixed] if fixed else palette_for(config.targets)
-        self.mission_colors = frozenset(colors)
 
     def _build_model(self) -> None:
         """The run's model: the world with its targets, obstacles and robots, compiled."""
@@ -230,19 +203,8 @@ class Episode:
 
     def _make_coordinator(self) -> None:
         config = self.config
-        tables = self.search.tables  # per robot (N, J), (N, J, J) with robot_speeds
-        cover, inter = planner_tables(tables.cover, tables.inter, self.speed_scale)
-        self.coordinator = Coordinator(
-            strategy=make_strategy(config.strategy),
-            prior=self.world.priors,
-            cover=cover,
-            inter=inter,
-            n_robots=config.robots,
-            n_targets=len(self.targets),
-            rng=self.rng,
-            time_limit=config.max_time_s,
-            map_update=config.map_update,
-            detection_prob=config.detection_prob,
+        self.coordinator = make_coordinator(
+            config, self.search, len(self.targets), self.rng, self.speed_scale
         )
         self.team_tasks = TeamTasks(
             self.coordinator,

@@ -166,6 +166,7 @@ def _extra(episode: Episode) -> dict:
             "sim_time_s": sim_time,
             "physics_steps": round(sim_time / episode.model.opt.timestep),
             "camera_frames": episode.lookout.frames_taken,
+            "camera_frames_by_robot": list(episode.lookout.frames_by_robot),
             "frames_drawn": episode.lookout.frames_drawn,
         },
         "distance_m": [float(d) for d in episode.distance_m],

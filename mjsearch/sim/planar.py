@@ -34,17 +34,15 @@ import numpy as np
 
 from mjsearch.perception.sight import CameraModel, Sight
 from mjsearch.planning.raycast import RayGrid
-from mjsearch.planning.strategies import make_strategy
 from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.robot.model import CAMERA_FOVY_DEG, CAMERA_HEIGHT_M, ROBOT_RADIUS_M
 from mjsearch.robot.own_map import OwnMap
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.coordinator import Coordinator, EventKind, RobotState
+from mjsearch.sim.coordinator import EventKind, RobotState
 from mjsearch.sim.heterogeneous import (
     camera_every,
     navigator_configs,
-    planner_tables,
     robot_fovy_deg,
     shoots_at,
     speed_scale,
@@ -55,7 +53,7 @@ from mjsearch.sim.planar_lookout import PlanarLookout
 from mjsearch.sim.result import Startup, build_result
 from mjsearch.sim.search_world import TARGET_RADIUS_M, prepare, run_targets
 from mjsearch.sim.targets import Target
-from mjsearch.sim.team_tasks import TeamTasks
+from mjsearch.sim.team_tasks import TeamTasks, make_coordinator
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.world.rasterize import rasterize
 from mjsearch.world.semantics import World, load_world
@@ -188,19 +186,9 @@ class PlanarEpisode:
         )
 
     def _make_coordinator(self) -> None:
-        config, tables = self.config, self.search.tables
-        cover, inter = planner_tables(tables.cover, tables.inter, self.speed_scale)
-        self.coordinator = Coordinator(
-            strategy=make_strategy(config.strategy),
-            prior=self.world.priors,
-            cover=cover,
-            inter=inter,
-            n_robots=config.robots,
-            n_targets=len(self.targets),
-            rng=self.rng,
-            time_limit=config.max_time_s,
-            map_update=config.map_update,
-            detection_prob=config.detection_prob,
+        config = self.config
+        self.coordinator = make_coordinator(
+            config, self.search, len(self.targets), self.rng, self.speed_scale
         )
         self.team_tasks = TeamTasks(
             self.coordinator,

@@ -13,8 +13,13 @@ import enum
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
+from mjsearch.planning.strategies import make_strategy
 from mjsearch.robot import navigator as nav
+from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import Coordinator, Event, EventKind, RobotState
+from mjsearch.sim.heterogeneous import planner_tables
 from mjsearch.sim.search_world import SearchWorld
 
 MAX_STUCK = 3
@@ -37,6 +42,32 @@ class RobotTask:
     region: int | None = None
     phase: TaskPhase = TaskPhase.IDLE
     stuck: int = 0
+
+
+def make_coordinator(
+    config: RunConfig,
+    search: SearchWorld,
+    n_targets: int,
+    rng: np.random.Generator,
+    speed_scale: np.ndarray | None,
+) -> Coordinator:
+    """The coordinator of a robot-level run of ``config``: its strategy, the world's
+    prior and region tables (per robot, ``(N, J)`` and ``(N, J, J)``, when
+    ``speed_scale`` is given), the run's generator and time limit, the map update."""
+    tables = search.tables
+    cover, inter = planner_tables(tables.cover, tables.inter, speed_scale)
+    return Coordinator(
+        strategy=make_strategy(config.strategy),
+        prior=search.world.priors,
+        cover=cover,
+        inter=inter,
+        n_robots=config.robots,
+        n_targets=n_targets,
+        rng=rng,
+        time_limit=config.max_time_s,
+        map_update=config.map_update,
+        detection_prob=config.detection_prob,
+    )
 
 
 class TeamTasks:

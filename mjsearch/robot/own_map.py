@@ -32,6 +32,8 @@ class OwnMap:
         self.prior = prior
         self.config = config
         self.marks = np.zeros(prior.shape, dtype=bool)
+        self.version = 0
+        """Counts the changes of :attr:`marks` (by :meth:`mark_hits` or from outside)."""
         self._grid = prior
         self._stale = False
         self._known = prior.clearance <= config.known_tolerance_m
@@ -49,6 +51,7 @@ class OwnMap:
     def marks_changed(self) -> None:
         """Tell the map that :attr:`marks` was edited from outside (rebuild it)."""
         self._stale = True
+        self.version += 1
 
     def is_known(self, pts: np.ndarray) -> np.ndarray:
         """Per world point: is it on the map (near a mapped or marked obstacle, or off
@@ -82,6 +85,7 @@ class OwnMap:
         self.marks[win] |= new
         self._known[win] |= ndimage.binary_dilation(new)
         self._stale = True
+        self.version += 1
         return np.argwhere(new) + (r0, c0)
 
     def _near(self, pts: np.ndarray, peers: Sequence[np.ndarray]) -> np.ndarray:

@@ -142,7 +142,7 @@ class PlanarEpisode:
             )
             body = PlanarBody(k, (s.x, s.y, s.yaw), self.reach, laser)
             own_map = OwnMap(search.grid, nav_config)
-            laser.known = own_map.is_known
+            laser.own_map = own_map
             following = KinematicFollowing(own_map, nav_configs[k])
             self.bodies.append(body)
             self.navigators.append(

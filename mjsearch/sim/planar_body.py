@@ -126,7 +126,7 @@ class PlanarLaser:
     """The laser of ``config`` on ``truth`` (a RayGrid of the true obstacles at the
     laser's height), cast only towards ``unknown`` things ``(x, y, radius)`` within
     ``reach_m`` (the navigator's marking range) whose ``outlines`` (world xy points
-    round each) are not all on the robot's map yet (``known``, per point): a beam that
+    round each) are not all on the robot's map (``own_map``) yet: a beam that
     ends on a known outline marks nothing."""
 
     def __init__(
@@ -140,8 +140,9 @@ class PlanarLaser:
         self.truth = truth
         self.unknown = np.asarray(unknown, float).reshape(-1, 3)
         self.outlines = list(outlines)
-        self.known = None  # per-point map test, set once the robot's map exists
+        self.own_map: OwnMap | None = None  # the robot's map, set once it exists
         self._settled = [False] * len(self.unknown)  # outline all on the map
+        self._checked = [-1] * len(self.unknown)  # the map version it was checked at
         self._things = [tuple(map(float, row)) for row in self.unknown]
         self.config = config
         self.reach_m = reach_m
@@ -195,9 +196,12 @@ class PlanarLaser:
             for i, (x, y, r) in enumerate(self._things)
             if math.hypot(x - ox, y - oy) < self.reach_m + r and not self._settled[i]
         ]
-        if self.known is not None:
+        own_map = self.own_map
+        if own_map is not None:
             for i in near:
-                self._settled[i] = bool(self.known(self.outlines[i]).all())
+                if self._checked[i] != own_map.version:  # else its answer stands
+                    self._settled[i] = bool(own_map.is_known(self.outlines[i]).all())
+                    self._checked[i] = own_map.version
             near = [i for i in near if not self._settled[i]]
         if not near:
             return np.zeros(0, dtype=int)

@@ -36,7 +36,7 @@ FAST = ("planar", "graph")
 def _times(path: Path) -> dict[tuple[str, str], dict[int, float]]:
     """(world, strategy label) → seed → search time (s) of the runs that found all."""
     out: dict[tuple[str, str], dict[int, float]] = {}
-    for row in csv.DictReader(path.open()):
+    for row in _rows(path):
         if row["outcome"] == "found_all":
             out.setdefault((row["world"], row["label"]), {})[int(row["seed"])] = float(
                 row["search_time_s"]
@@ -44,8 +44,13 @@ def _times(path: Path) -> dict[tuple[str, str], dict[int, float]]:
     return out
 
 
+def _rows(path: Path) -> list[dict]:
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def _commits(path: Path) -> list[str]:
-    return sorted({row["commit"] for row in csv.DictReader(path.open())})
+    return sorted({row["commit"] for row in _rows(path)})
 
 
 def _ratio_of_means(fast, full) -> np.ndarray:

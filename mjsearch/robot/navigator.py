@@ -25,7 +25,7 @@ no progress, or waits for others too long, stops and reports :class:`Stuck`.
 The navigator drives a *body*: in MuJoCo a :class:`~mjsearch.robot.mujoco_body.MujocoBody`
 (the true pose of ``base_link``, which stands in for a localiser, as the paper assumes
 localised robots; the laser and sonars by ray casting; the wheel actuators), on the
-planar simulator a kinematic one (:meth:`Navigator.on_body`).
+planar simulator a kinematic one (:func:`on_body`).
 
 Rates: call :meth:`Navigator.update` at the control rate (``control_hz``, 20 Hz); the
 laser (10 Hz) and sonars (5 Hz) are sampled inside it at their own rates. Nothing runs at
@@ -89,6 +89,7 @@ __all__ = [
     "Stuck",
     "Unreachable",
     "link",
+    "on_body",
 ]
 
 
@@ -102,7 +103,7 @@ class PlanOutcome(enum.Enum):
 
 class Navigator:
     """Navigation of robot ``prefix`` in ``model``/``data`` on its own copy of ``grid``
-    (another body: :meth:`on_body`).
+    (another body: :func:`on_body`).
 
     Args:
         model, data: the compiled model with the robot attached under ``prefix``, and
@@ -129,28 +130,9 @@ class Navigator:
         self.model, self.data = model, data
         self.body, self.actuators = body.body, body.actuators
 
-    @classmethod
-    def on_body(
-        cls,
-        body: Any,
-        grid: GridMap,
-        config: NavigatorConfig,
-        fields: DistanceFieldCache,
-        following: Any,
-    ) -> Navigator:
-        """A navigator that drives ``body`` (``index``, ``time``, ``pose``, ``position``,
-        ``sensors`` with the latest ``laser``/``sonar`` scans, ``poll()``,
-        ``drive(command)``) through ``following`` (a ``GuardedFollower``'s methods, on
-        ``following.own_map``), instead of a robot of a MuJoCo model."""
-        navigator = cls.__new__(cls)
-        navigator._setup(body, grid, config, fields, following)
-        return navigator
-
     def _setup(self, body, grid: GridMap, config: NavigatorConfig, fields, following) -> None:
-        self.index = body.index
-        self.config = config
-        self.robot = body
-        self.sensors = body.sensors
+        self.index, self.config = body.index, config
+        self.robot, self.sensors = body, body.sensors
         self.own_map = following.own_map
         self.prior, self.marks = grid, self.own_map.marks  # the marks are edited in place
         self.planner = RoutePlanner(grid.resolution, config, fields)
@@ -166,8 +148,7 @@ class Navigator:
         self._next_step_pending = False
         self._route = np.zeros((0, 2))
         self._last_t: float | None = None
-        self.stuck = False
-        self.replans = 0
+        self.stuck, self.replans = False, 0
 
     # -- team --------------------------------------------------------------------
     def set_peers(self, peers: Iterable[Navigator]) -> None:
@@ -420,6 +401,22 @@ class Navigator:
             self._follow(move.path)
             if move.move is Move.GO_ROUND:
                 self._reset_progress(t, pose)
+
+
+def on_body(
+    body: Any,
+    grid: GridMap,
+    config: NavigatorConfig,
+    fields: DistanceFieldCache,
+    following: Any,
+) -> Navigator:
+    """A navigator that drives ``body`` (``index``, ``time``, ``pose``, ``position``,
+    ``sensors`` with the latest ``laser``/``sonar`` scans, ``poll()``, ``drive(command)``)
+    through ``following`` (a ``GuardedFollower``'s methods, on ``following.own_map``),
+    instead of a robot of a MuJoCo model."""
+    navigator = Navigator.__new__(Navigator)
+    navigator._setup(body, grid, config, fields, following)
+    return navigator
 
 
 def link(navigators: Sequence[Navigator]) -> None:

@@ -146,7 +146,7 @@ class PlanarEpisode:
             following = KinematicFollowing(own_map, nav_configs[k])
             self.bodies.append(body)
             self.navigators.append(
-                nav.Navigator.on_body(body, search.grid, nav_configs[k], fields, following)
+                nav.on_body(body, search.grid, nav_configs[k], fields, following)
             )
         for body in self.bodies:
             body.team = self.bodies

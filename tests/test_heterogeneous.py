@@ -180,7 +180,6 @@ def test_config_robot_speeds():
         (dict(sim="graph", robot_speeds=(0.5, 1.3)), r"must be in \(0, 1.2\]"),
         (dict(sim="graph", robot_speeds=(0.5, "fast")), "not a speed"),
         (dict(sim="graph", robot_speeds=(0.5, float("nan"))), r"must be in"),
-        (dict(sim="graph", obstacles=2, robot_speeds=(0.5, 0.3)), "--obstacles on --sim graph"),
         (dict(sim="graph", robot_speeds=3), "one speed"),
     ],
 )
@@ -483,3 +482,23 @@ def test_team_travel_divides_by_each_robots_speed():
     np.testing.assert_array_equal(scaled[0], nominal[0])
     np.testing.assert_allclose(scaled[1], 2.5 * nominal[1], rtol=1e-15)
     assert np.isfinite(nominal).all()
+
+
+@pytest.mark.parametrize("strategy", ["RS", "PB"])
+def test_graph_with_obstacles_at_half_speed_takes_twice_as_long(strategy):
+    """On the graph simulator with unknown obstacles, a team at half the nominal speed
+    makes the same choices (RS and PB do not weigh times), learns the same obstacles
+    and takes exactly twice as long for everything."""
+    from mjsearch.sim.runner import run_graph
+
+    base = RunConfig(
+        world="office_10", sim="graph", obstacles=5, seed=3, strategy=StrategyConfig(name=strategy)
+    )
+    slow = dataclasses.replace(base, robot_speeds=(0.25, 0.25))
+    a, b = run_graph(base), run_graph(slow)
+    assert any(e["kind"] == "path_blocked" for e in a["events"])
+    order = [c["region"] for c in a["regions_covered"]]
+    assert order == [c["region"] for c in b["regions_covered"]]
+    assert b["search_time_s"] == pytest.approx(2 * a["search_time_s"], rel=1e-9)
+    assert [e["time"] * 2 for e in a["events"]] == pytest.approx([e["time"] for e in b["events"]])
+    assert a["graph"]["learned"] == b["graph"]["learned"]

@@ -86,8 +86,7 @@ class RunConfig:
         robot_speeds: heterogeneous team: robot ``k``'s speed (m/s, one per robot, in
             (0, ``MAX_SPEED_MPS``]); its travel and coverage durations are the nominal
             ones times nominal / speed, and a full or planar run's robot drives at it
-            (``sim/heterogeneous.py``). Empty: every robot at the nominal speed. The
-            graph simulator takes no obstacles with it yet.
+            (``sim/heterogeneous.py``). Empty: every robot at the nominal speed.
         robot_fov_deg: robot ``k``'s camera's horizontal field of view (deg, one per
             robot, in (0, 180)); empty: the P3DX camera's (fovy 45°, 57.8° horizontal
             at 320 × 240). Full and planar runs.
@@ -226,8 +225,7 @@ def parse_robot_speeds(value: Any, config: RunConfig) -> tuple[float, ...]:
     robot in (0, ``MAX_SPEED_MPS``]; a string may hold them comma-separated.
 
     Raises:
-        ConfigError: a bad number or count, a speed out of range, or speeds on a run they
-            are not implemented for yet (``--sim graph`` with ``--obstacles``).
+        ConfigError: a bad number or count, or a speed out of range.
     """
     where = "robot_speeds (--robot-speed)"
     speeds = _per_robot(
@@ -238,10 +236,6 @@ def parse_robot_speeds(value: Any, config: RunConfig) -> tuple[float, ...]:
         lambda x: 0.0 < x <= MAX_SPEED_MPS,
         f"(0, {MAX_SPEED_MPS}] m/s (the P3DX top speed)",
     )
-    if speeds and config.sim == "graph" and config.obstacles:
-        raise ConfigError(
-            f"{where} does not work with --obstacles on --sim graph yet (use --sim full)"
-        )
     return speeds
 
 

@@ -414,8 +414,6 @@ class _GraphSim:
     ) -> None:
         n = model.n_robots
         self.m = model
-        if model.speed_scale is not None and terrain is not None:
-            raise ValueError("per-robot speeds (speed_scale) are not supported with a terrain yet")
         self.scale = model.scale.tolist()  # per robot: nominal / speed
         self.terrain = terrain
         self.detection_prob = detection_prob
@@ -435,7 +433,7 @@ class _GraphSim:
         self._entries: dict[tuple[frozenset[int], int], Anchor] = {}
         self._entry = None if model.entry_travel is None else getattr(terrain, "entry", None)
         if terrain is not None:
-            self.anchor = [terrain.spawn(r) for r in range(n)]
+            self.anchor = [self._own(r, terrain.spawn(r)) for r in range(n)]
             self.base = np.array([a.row for a in self.anchor], dtype=float)
             self.via = [[_Via(a)] * model.n_regions for a in self.anchor]
         self.arrival = [EventKind.ENTERED] * n  # what ends the trip: ENTERED or PATH_BLOCKED
@@ -468,11 +466,18 @@ class _GraphSim:
         self._cache = (t, out)
         return out
 
+    def _own(self, r: int, anchor: Anchor) -> Anchor:
+        """A terrain's ``anchor`` in robot ``r``'s own seconds (its times × nominal /
+        speed; the terrain's times are at the nominal speed)."""
+        s = self.scale[r]
+        return anchor if s == 1.0 else Anchor(anchor.row * s, anchor.known, anchor.place)
+
     def _entry_anchor(self, r: int, region: int) -> Anchor:
         """The anchor at ``region``'s entry on robot ``r``'s map (terrain runs)."""
-        key = (self.anchor[r].known, region)
+        known = self.anchor[r].known
+        key = (self.scale[r], known, region)
         if key not in self._entries:
-            self._entries[key] = self._entry(*key)
+            self._entries[key] = self._own(r, self._entry(known, region))
         return self._entries[key]
 
     def _entry_row(self, r: int, region: int) -> np.ndarray | None:
@@ -557,6 +562,9 @@ class _GraphSim:
         blocked = self.terrain.walk(anchor, region)
         if blocked is None:
             return time, EventKind.ENTERED
+        if self.scale[r] != 1.0:  # the terrain's time and anchor in robot r's seconds
+            own = self._own(r, blocked.anchor)
+            blocked = Blocked(blocked.time * self.scale[r], own, blocked.learned)
         self.blocked[r] = blocked
         return max(lead + blocked.time, 0.0), EventKind.PATH_BLOCKED
 
@@ -631,7 +639,7 @@ class _GraphSim:
                 dur = self.cover[n] * self.scale[r]  # robot r's own coverage time, s
                 self.mode[r], self.region[r], self.due[r] = _COVER, n, t + dur
                 if self.terrain is not None:
-                    self._place(r, self.terrain.exit(self.anchor[r].known, n))
+                    self._place(r, self._own(r, self.terrain.exit(self.anchor[r].known, n)))
                 self.finds[r] = sorted(
                     (t + self.det[k2] * self.scale[r], k2) for k2 in self._detected(n)
                 )

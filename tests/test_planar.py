@@ -51,9 +51,10 @@ def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
 
 def test_route_and_timing_follow_a_full_run() -> None:
     """One robot from its spawn to the far region's entry of office_10: the planar
-    body's path lies within 0.25 m of the MuJoCo robot's, and it arrives within 10 %
+    body's path lies within 0.1 m of the MuJoCo robot's, and it arrives within 3 %
     of the MuJoCo robot's time (the kinematics leave out wheel slip and the turn
-    guard; the routes are the same plans)."""
+    guard; the routes are the same plans). Measured: 30.30 against 30.34 s, the paths
+    0.025 m apart at most."""
     from mjsearch.sim.episode import Episode
 
     config = dataclasses.replace(BASE, robots=1)
@@ -74,8 +75,8 @@ def test_route_and_timing_follow_a_full_run() -> None:
             full.navigators[0], full._step, lambda: float(full.data.time), goal, 120.0
         )
     assert p_time is not None and f_time is not None
-    assert abs(p_time - f_time) <= 0.10 * f_time, (p_time, f_time)
-    assert _hausdorff(p_track, f_track) < 0.25
+    assert abs(p_time - f_time) <= 0.03 * f_time, (p_time, f_time)
+    assert _hausdorff(p_track, f_track) < 0.1
     assert math.dist(p_track[-1], goal) < 0.3
 
 

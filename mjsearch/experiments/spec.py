@@ -4,7 +4,7 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
 
     name = "fig5_2"                       # letters, digits, _ and -
     description = "Fig. 5.2: mean search time against the number of regions"
-    sim = "graph"                         # "graph" or "full"; `--sim` overrides
+    sim = "graph"                         # "graph", "planar" or "full"; `--sim` overrides
     worlds = ["office_06", "office_10"]   # bundled names or MJCF paths (relative
                                           # paths are read from the TOML's folder)
     robots = [2]
@@ -27,7 +27,7 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
     coordination = "exclusive"            # and any StrategyConfig field:
     k1 = 1.0                              # k1, k2, k3, coordination, horizon
 
-    [camera]                              # full runs
+    [camera]                              # full and planar runs
     hz = 5.0
     width = 320
     height = 240

@@ -378,7 +378,8 @@ def test_a_recorder_error_names_the_call_that_failed(tmp_path, sensing_type):
         sensing.shoot(data, [(0, "eye")])
         recorder.log_map(0.5, [0.25, 0.75])  # no set_regions first: fails
         with pytest.raises(ValueError, match="log_map: 2 probabilities") as caught:
-            for _ in range(20):  # the sidecar makes it when it has time
+            deadline = time.monotonic() + 20.0  # the sidecar makes it when it has time
+            while time.monotonic() < deadline:  # (on a loaded machine, many frames on)
                 sensing.collect()
                 sensing.shoot(data, [(0, "eye")])
         assert "the recorder call that failed: log_map(t=0.5)" in caught.value.__notes__

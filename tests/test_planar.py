@@ -204,3 +204,22 @@ def test_planar_refuses_what_it_cannot_hold(tmp_path, bad) -> None:
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
+
+
+def test_a_stopped_search_keeps_what_it_recorded(monkeypatch) -> None:
+    """A stop request during the search (Ctrl-C, SIGTERM) ends it at the next tick:
+    the result says ``interrupted`` at that time and keeps the events so far."""
+    from mjsearch.sim import planar
+
+    stop_at = 20.0
+    run = planar.PlanarEpisode.run
+
+    def run_then_stop(self, progress=None, should_stop=None):
+        return run(self, progress, lambda: self.time >= stop_at)
+
+    monkeypatch.setattr(planar.PlanarEpisode, "run", run_then_stop)
+    result = run_planar(dataclasses.replace(BASE, world="office_25"))
+    assert result["outcome"] == "interrupted" and result["stage"] == "searching"
+    assert result["end_time_s"] == pytest.approx(stop_at)
+    assert [e["kind"] for e in result["events"]][0] == "start"
+    assert len(result["events"]) > 1

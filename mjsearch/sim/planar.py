@@ -38,6 +38,7 @@ from mjsearch.planning.wavefront import DistanceFieldCache, start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.robot.model import CAMERA_FOVY_DEG, CAMERA_HEIGHT_M, ROBOT_RADIUS_M
 from mjsearch.robot.own_map import OwnMap
+from mjsearch.signals import StopRequest
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind, RobotState
 from mjsearch.sim.heterogeneous import (
@@ -303,12 +304,22 @@ def _box_outline(x: float, y: float, hx: float, hy: float, yaw: float) -> np.nda
 
 def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
     """One planar run (``--sim planar``); returns the result dict. ``startup``, when
-    given, is told the step begun (``loading the world`` … ``searching``)."""
+    given, is told the step begun (``loading the world`` … ``searching``).
+
+    Ctrl-C or SIGTERM during start-up raises ``KeyboardInterrupt`` (the caller writes
+    an ``interrupted`` result with the stage); during the search they stop it at the
+    next tick, and the result keeps everything the search recorded until then
+    (outcome ``interrupted``, ``stage = "searching"``).
+    """
     start = time.perf_counter()
     startup = startup or Startup()
-    episode = PlanarEpisode(config, startup)
-    startup.stage = "searching"
-    record = episode.run()
+    with StopRequest(interrupting=True) as stop:
+        episode = PlanarEpisode(config, startup)
+        startup.stage = "searching"
+        stop.interrupting = False
+        record = episode.run(should_stop=lambda: stop.requested)
+    if episode.interrupted:
+        record = {**record, "outcome": "interrupted", "end_time": episode.time}
     result = build_result(
         config=config,
         world=episode.world,
@@ -318,6 +329,8 @@ def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
         wall_time_s=time.perf_counter() - start,
         extra=_extra(episode),
     )
+    if episode.interrupted:
+        result["stage"] = "searching"
     estimated = episode.lookout.estimated_positions()
     for target in result["targets"]:
         target["estimated_position"] = estimated.get(target["index"])

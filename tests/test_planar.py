@@ -20,6 +20,7 @@ from mjsearch.sim.coordinator import EventKind
 from mjsearch.sim.planar import CONTROL_HZ, PlanarEpisode, run_planar
 from mjsearch.sim.result import comparable
 
+RS = StrategyConfig(name="RS")
 BASE = RunConfig(
     world="office_10",
     sim="planar",
@@ -223,3 +224,26 @@ def test_a_stopped_search_keeps_what_it_recorded(monkeypatch) -> None:
     assert result["end_time_s"] == pytest.approx(stop_at)
     assert [e["kind"] for e in result["events"]][0] == "start"
     assert len(result["events"]) > 1
+
+
+def test_an_unreachable_viewpoint_is_swept_from_where_the_robot_stands() -> None:
+    """office_25 with five unknown boxes, RS seed 17: a box stands on room_15's first
+    viewpoint. The robot sweeps from where it stands and goes on; before, each report
+    restarted the coverage at that viewpoint and the third one failed the robot (it
+    failed at 110.7 s, and the other robot later in the same room: ``all_failed``)."""
+    config = dataclasses.replace(BASE, world="office_25", seed=17, obstacles=5, strategy=RS)
+    result = run_planar(config)
+    assert result["outcome"] == "found_all"
+    assert not [e for e in result["events"] if e["kind"] == "robot_failed"]
+
+
+def test_a_team_with_nothing_it_can_reach_ends_stalled() -> None:
+    """office_25 with five unknown boxes, RS seed 34: the boxes and the marks round them
+    close the doors to the three rooms with targets on both robots' maps. Once neither
+    robot has a region it can reach, the search ends ``stalled`` then (295.1 s), not
+    idling to its 3600 s limit."""
+    config = dataclasses.replace(BASE, world="office_25", seed=34, obstacles=5, strategy=RS)
+    result = run_planar(config)
+    assert result["outcome"] == "stalled"
+    assert result["end_time_s"] < 600.0
+    assert result["decisions"][-1]["region"] is None

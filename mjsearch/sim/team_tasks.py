@@ -4,7 +4,10 @@ Both robot-level simulators (the MuJoCo episode and the planar one) drive their 
 through this: a decision becomes a trip to the region's entry, arriving there is
 ``ENTERED`` and starts the coverage plan's viewpoints, the plan's end is ``COVERED``; a
 replan is ``PATH_BLOCKED``; a robot stuck ``MAX_STUCK`` times in a row, or one whose
-``failures`` time has come, is ``ROBOT_FAILED``. Units: seconds.
+``failures`` time has come, is ``ROBOT_FAILED``. A coverage viewpoint the robot cannot
+reach (an unknown obstacle on it) is not being stuck: its navigator sweeps from where it
+stands and goes on with the next one. A team with nothing left that it can reach ends the
+search ``stalled``. Units: seconds.
 """
 
 from __future__ import annotations
@@ -103,11 +106,28 @@ class TeamTasks:
         self.due_failures = list(failures)  # (robot, time_s), not yet applied
 
     def event(self, kind: EventKind, robot: int | None = None, **kw) -> None:
-        """Tell the coordinator ``kind`` now; turn its decisions into tasks."""
+        """Tell the coordinator ``kind`` now; turn its decisions into tasks. When no
+        working robot has anything to do (every one free without a region to go to:
+        none is reachable on its map), nothing can happen any more: the search ends
+        ``stalled`` now instead of idling to its time limit."""
+        now = self.clock()
         changed = self.coordinator.handle(
-            Event(kind=kind, time=self.clock(), robot=robot, **kw), self.travel
+            Event(kind=kind, time=now, robot=robot, **kw), self.travel
         )
         self.apply(changed)
+        if not self.coordinator.done and self._stalled():
+            self.coordinator.end(now, "stalled")
+
+    def _stalled(self) -> bool:
+        working = [
+            k for k in range(len(self.tasks)) if self.coordinator.state(k) is not RobotState.FAILED
+        ]
+        return bool(working) and all(
+            self.coordinator.state(k) is RobotState.FREE
+            and self.coordinator.decision(k) is None
+            and not self.navigators[k].busy
+            for k in working
+        )
 
     def apply(self, changed: dict) -> None:
         """Robot → region (or None) decisions into navigation tasks."""
@@ -139,6 +159,8 @@ class TeamTasks:
             self.event(EventKind.COVERED, k, region=task.region)
         elif isinstance(ev, nav.PathBlocked):
             self.event(EventKind.PATH_BLOCKED, k)
+        elif isinstance(ev, nav.Unreachable) and task.phase is TaskPhase.COVER:
+            pass  # a viewpoint it cannot reach: it sweeps from where it is and goes on
         elif isinstance(ev, nav.Stuck | nav.Unreachable):
             task.stuck += 1
             if task.stuck >= MAX_STUCK:

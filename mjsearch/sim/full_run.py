@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 from mjsearch.signals import StopRequest
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.episode import Episode, Snapshot
-from mjsearch.sim.result import Startup, build_result, interrupted_result, write_result
+from mjsearch.sim.result import Startup, interrupted_result, robot_run_result, write_result
 
 if TYPE_CHECKING:  # mjsearch.record is imported only where a run records
     from mjsearch.record.live import LiveView
@@ -75,23 +75,16 @@ def run_full(
             write_result(result, out_dir)
             return result
         record = episode.run(observers, bar, lambda: stop.requested)
-        if episode.interrupted:
-            record = {**record, "outcome": "interrupted", "end_time": float(episode.data.time)}
-        result = build_result(
+        result = robot_run_result(
             config=config,
-            world=episode.world,
+            episode=episode,
             simulator="full",
-            targets=tuple(episode.targets),
             record=record,
+            end_time=float(episode.data.time),
             wall_time_s=time.perf_counter() - start,
-            false_finds=episode.lookout.false_finds,
             extra=_extra(episode),
+            false_finds=episode.lookout.false_finds,
         )
-        if episode.interrupted:
-            result["stage"] = "searching"
-        estimated = episode.lookout.estimated_positions()
-        for target in result["targets"]:
-            target["estimated_position"] = estimated.get(target["index"])
         for observer in observers:
             getattr(observer, "finish", lambda r: None)(result)
     write_result(result, out_dir)

@@ -51,7 +51,7 @@ from mjsearch.sim.heterogeneous import (
 from mjsearch.sim.obstacles import place_obstacles
 from mjsearch.sim.planar_body import KinematicFollowing, PlanarBody, PlanarLaser, body_reach
 from mjsearch.sim.planar_lookout import PlanarLookout
-from mjsearch.sim.result import Startup, build_result
+from mjsearch.sim.result import Startup, robot_run_result
 from mjsearch.sim.search_world import TARGET_RADIUS_M, prepare, run_targets
 from mjsearch.sim.targets import Target
 from mjsearch.sim.team_tasks import TeamTasks, make_coordinator
@@ -318,23 +318,15 @@ def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
         startup.stage = "searching"
         stop.interrupting = False
         record = episode.run(should_stop=lambda: stop.requested)
-    if episode.interrupted:
-        record = {**record, "outcome": "interrupted", "end_time": episode.time}
-    result = build_result(
+    return robot_run_result(
         config=config,
-        world=episode.world,
+        episode=episode,
         simulator="planar",
-        targets=tuple(episode.targets),
         record=record,
+        end_time=episode.time,
         wall_time_s=time.perf_counter() - start,
         extra=_extra(episode),
     )
-    if episode.interrupted:
-        result["stage"] = "searching"
-    estimated = episode.lookout.estimated_positions()
-    for target in result["targets"]:
-        target["estimated_position"] = estimated.get(target["index"])
-    return result
 
 
 def _extra(episode: PlanarEpisode) -> dict:

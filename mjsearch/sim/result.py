@@ -140,6 +140,41 @@ def build_result(
     }
 
 
+def robot_run_result(
+    *,
+    config: RunConfig,
+    episode,
+    simulator: str,
+    record: dict,
+    end_time: float,
+    wall_time_s: float,
+    extra: dict,
+    false_finds: Sequence[dict] = (),
+) -> dict:
+    """The ``result.json`` dict of a robot-level run (``full`` or ``planar``): an
+    interrupted search keeps its record (outcome ``interrupted`` at ``end_time`` s,
+    ``stage = "searching"``), and each found target carries the position its finder
+    estimated (``episode``: ``world``, ``targets``, ``interrupted``, ``lookout``)."""
+    if episode.interrupted:
+        record = {**record, "outcome": "interrupted", "end_time": end_time}
+    result = build_result(
+        config=config,
+        world=episode.world,
+        simulator=simulator,
+        targets=tuple(episode.targets),
+        record=record,
+        wall_time_s=wall_time_s,
+        false_finds=false_finds,
+        extra=extra,
+    )
+    if episode.interrupted:
+        result["stage"] = "searching"
+    estimated = episode.lookout.estimated_positions()
+    for target in result["targets"]:
+        target["estimated_position"] = estimated.get(target["index"])
+    return result
+
+
 def _failures(config: RunConfig, ids: Sequence[str], events: Sequence[dict]) -> dict:
     """``{"failures": [...]}`` from the ``robot_failed`` events, ``{}`` when there are none."""
     scheduled = dict(config.failures)

@@ -153,27 +153,16 @@ def test_a_heterogeneous_team() -> None:
     assert episode.coordinator._cover.shape == (2, len(episode.world.regions))
 
 
+def _planar_cli(*args: str) -> subprocess.CompletedProcess:
+    """``mjsearch run --sim planar --world office_10`` with ``args``, in a subprocess."""
+    command = [sys.executable, "-m", "mjsearch.cli", "run", "--sim", "planar"]
+    command += ["--world", "office_10", *args]
+    return subprocess.run(command, capture_output=True, text=True, timeout=120)
+
+
 def test_cli_runs_a_planar_search(tmp_path) -> None:
     out = tmp_path / "run"
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mjsearch.cli",
-            "run",
-            "--sim",
-            "planar",
-            "--world",
-            "office_10",
-            "--seed",
-            "1",
-            "--out",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = _planar_cli("--seed", "1", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     result = json.loads((out / "result.json").read_text())
     assert result["simulator"] == "planar"
@@ -184,24 +173,7 @@ def test_cli_runs_a_planar_search(tmp_path) -> None:
 
 @pytest.mark.parametrize("bad", [["--targets", "9"], ["--robots", "9"]])
 def test_planar_refuses_what_it_cannot_hold(tmp_path, bad) -> None:
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mjsearch.cli",
-            "run",
-            "--sim",
-            "planar",
-            "--world",
-            "office_10",
-            "--out",
-            str(tmp_path / "x"),
-            *bad,
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    proc = _planar_cli("--out", str(tmp_path / "x"), *bad)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()

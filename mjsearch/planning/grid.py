@@ -101,8 +101,32 @@ class GridMap:
         return GridMap(self.origin, self.resolution, self.occupied, radius)
 
     def with_obstacles(self, extra: np.ndarray) -> GridMap:
-        """A new map whose obstacles are this map's plus ``extra`` (bool cells)."""
-        return GridMap(self.origin, self.resolution, self.occupied | extra, self.inflation_radius)
+        """A new map whose obstacles are this map's plus ``extra`` (bool cells).
+
+        If this map's ``blocked`` is at hand, the new one's is derived from it near the
+        new obstacle cells (the same cells a full rebuild gives: a cell's clearance is
+        the smaller of its old one and its distance to the new cells); ``clearance``
+        is computed in full only when asked for."""
+        child = GridMap(self.origin, self.resolution, self.occupied | extra, self.inflation_radius)
+        new = np.asarray(extra, dtype=bool) & ~self.occupied
+        if "blocked" in self.__dict__ and new.any():
+            child.__dict__["blocked"] = self._blocked_with(new)
+        return child
+
+    def _blocked_with(self, new: np.ndarray) -> np.ndarray:
+        """``blocked`` of this map plus the obstacle cells ``new``."""
+        pad = int(np.ceil(self.inflation_radius / self.resolution)) + 1
+        rows, cols = np.nonzero(new)
+        h, w = self.shape
+        win = np.s_[
+            max(int(rows.min()) - pad, 0) : min(int(rows.max()) + pad + 1, h),
+            max(int(cols.min()) - pad, 0) : min(int(cols.max()) + pad + 1, w),
+        ]
+        near = ndimage.distance_transform_edt(~new[win]) * self.resolution
+        blocked = self.blocked.copy()
+        blocked[win] |= near <= self.inflation_radius
+        blocked.setflags(write=False)
+        return blocked
 
     # -- conversion ------------------------------------------------------------
     def world_to_cell(self, x: float | np.ndarray, y: float | np.ndarray):

@@ -28,6 +28,7 @@ class RayGrid:
     ) -> None:
         # One padding cell of ``outside`` round the grid: off-grid samples index it.
         self._cells = np.pad(np.asarray(occupied, bool), 1, constant_values=outside)
+        self._flat = self._cells.ravel()
         self.origin = (float(origin[0]), float(origin[1]))
         self.resolution = float(resolution)
         self.step = 0.5 * self.resolution
@@ -41,12 +42,26 @@ class RayGrid:
 
     def occupied_at(self, xy: np.ndarray) -> np.ndarray:
         """Per world point ``(..., 2)``: is its cell occupied (``outside`` off the grid)?"""
+        xy = np.asarray(xy, dtype=float)
+        if xy.ndim == 1:
+            return self.occupied_at(xy[None])[0]
         rows, cols = self._cells.shape
-        c = np.floor((xy[..., 0] - self.origin[0]) / self.resolution).astype(np.intp) + 1
-        r = np.floor((xy[..., 1] - self.origin[1]) / self.resolution).astype(np.intp) + 1
-        np.clip(c, 0, cols - 1, out=c)
-        np.clip(r, 0, rows - 1, out=r)
-        return self._cells[r, c]
+        col = xy[..., 0] - self.origin[0]
+        col /= self.resolution
+        row = xy[..., 1] - self.origin[1]
+        row /= self.resolution
+        # Cell + 1 (the padding), clamped onto the padding: row · cols + col, flat.
+        c = np.floor(col, out=col).astype(np.intp)
+        c += 1
+        np.maximum(c, 0, out=c)
+        np.minimum(c, cols - 1, out=c)
+        r = np.floor(row, out=row).astype(np.intp)
+        r += 1
+        np.maximum(r, 0, out=r)
+        np.minimum(r, rows - 1, out=r)
+        r *= cols
+        r += c
+        return self._flat.take(r)
 
     def ranges(self, start: np.ndarray, angles: np.ndarray, max_range: float) -> np.ndarray:
         """Distance (m) from ``start`` (xy) along each of ``angles`` (rad, world) to the

@@ -61,6 +61,8 @@ from scipy import ndimage
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import connected_components, dijkstra
 
+from mjsearch.planning.move_graph import ClearanceWeights, MoveGraph
+
 __all__ = [
     "ClearanceCost",
     "DistanceFieldCache",
@@ -169,8 +171,13 @@ class ClearanceCost:
     def penalty(self, free: np.ndarray, cell_size: float) -> np.ndarray:
         """Per-cell penalty ``p`` (extra m per m) for ``free`` with cells of ``cell_size`` m."""
         free = _free_array(free)
-        c = ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1] * cell_size
-        return self.weight * np.clip(1.0 - c / self.radius, 0.0, None)
+        clearance_m = ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1] * cell_size
+        return self.penalty_of(clearance_m)
+
+    def penalty_of(self, clearance_m: np.ndarray) -> np.ndarray:
+        """The penalty ``p`` (extra m per m) of cells ``clearance_m`` metres from the
+        nearest non-free cell centre."""
+        return self.weight * np.clip(1.0 - clearance_m / self.radius, 0.0, None)
 
 
 # -- per-map precomputation ----------------------------------------------------
@@ -453,55 +460,43 @@ class _ScanLayout:
         np.copyto(d2, np.inf, where=d2 > self.big / 2)
 
 
-class _FullGraph:
-    """The whole 8-connected graph over the free cells of one grid.
-
-    ``graph`` is the CSR of move lengths (cells), ``nodes`` the flat padded index of
-    each node, ``node_of`` the node of each flat index or -1, and ``edge_ok`` the
-    (node, move) pairs that are edges, in the graph's data order.
-    """
-
-    def __init__(self, grid: _PaddedGrid) -> None:
-        self.grid = grid
-        fp = grid.fp
-        nodes = np.flatnonzero(fp)
-        node_of = np.full(fp.size, -1, dtype=np.int32)
-        node_of[nodes] = np.arange(nodes.size, dtype=np.int32)
-        ok = np.empty((nodes.size, 8), dtype=bool)
-        nbr = np.empty((nodes.size, 8), dtype=np.int32)
-        moves = grid.moves()
-        for k, (step, _) in enumerate(moves):
-            ok[:, k] = grid.step_ok(nodes, step)
-            nbr[:, k] = node_of[nodes + step]
-        indptr = np.zeros(nodes.size + 1, dtype=np.int64)
-        np.cumsum(ok.sum(axis=1), out=indptr[1:])
-        lengths = np.broadcast_to(np.array([ln for _, ln in moves]), ok.shape)[ok]
-        self.graph = csr_array((lengths, nbr[ok], indptr), shape=(nodes.size, nodes.size))
-        self.nodes, self.node_of, self.edge_ok = nodes, node_of, ok
-
-    def clearance_weights(self, clearance: ClearanceCost, cell_size: float) -> np.ndarray:
-        """Move costs (cells) under ``clearance``, in the graph's data order."""
-        grid, nodes = self.grid, self.nodes
-        p = np.zeros(grid.fp.size)
-        p[: grid.N] = np.pad(clearance.penalty(grid.free2[1:-1, 1:-1], cell_size), 1).ravel()
-        here = 1.0 + 0.5 * p[nodes]
-        cost = np.empty(self.edge_ok.shape)
-        for k, (step, ln) in enumerate(grid.moves()):
-            np.multiply(here + 0.5 * p[nodes + step], ln, out=cost[:, k])
-        return cost[self.edge_ok]
-
-
 class _GridIndex(_PaddedGrid):
     """Everything about one ``free`` array that does not depend on the goal: the
-    subgoal graph and scan layout (built on the first ``field``), the full graph and
-    clearance weights (built on the first Dijkstra), behind one lock."""
+    subgoal graph and scan layout (built on the first ``field``), the full move graph
+    and clearance weights (built on the first Dijkstra), behind one lock.
+
+    An index may *adopt* a base: the index of a map whose free cells are these plus a
+    few more (the robot's map before its laser's last marks). Then its move graph and
+    clearance weights are derived from the base's (``move_graph``: the same values,
+    updated near the closed cells only), if the base had built them.
+    """
 
     def __init__(self, free: np.ndarray) -> None:
         super().__init__(free)
         self._ready = False  # the subgoal machinery, built on the first field()
-        self._full: _FullGraph | None = None
-        self._weights: dict[tuple, np.ndarray] = {}
+        self._full: MoveGraph | None = None
+        self._weights: dict[tuple, ClearanceWeights] = {}
         self._lock = threading.Lock()
+        # From an adopted base, until used: its graph and weights, the cells it had free.
+        self._base_full: MoveGraph | None = None
+        self._base_weights: dict[tuple, ClearanceWeights] = {}
+        self._closed = np.zeros(0, dtype=np.int64)
+
+    def adopt(self, candidates: Sequence[_GridIndex]) -> None:
+        """Take as base the candidate with a built move graph whose free cells hold
+        these with the fewest more, if any."""
+        best, fewest = None, None
+        for base in candidates:
+            if base._full is None or base.fp.shape != self.fp.shape or base is self:
+                continue
+            if np.any(self.fp > base.fp):
+                continue
+            more = int(np.count_nonzero(base.fp)) - int(np.count_nonzero(self.fp))
+            if more > 0 and (fewest is None or more < fewest):
+                best, fewest = base, more
+        if best is not None:
+            self._base_full, self._base_weights = best._full, best._weights
+            self._closed = np.flatnonzero(best.fp > self.fp)
 
     def prepare(self) -> None:
         """Build what ``field`` needs (subgoals, their graph and rays, scan offsets)."""
@@ -559,14 +554,20 @@ class _GridIndex(_PaddedGrid):
 
     def full_graph(self) -> tuple[csr_array, np.ndarray, np.ndarray]:
         """The whole 8-connected graph over free cells: (CSR of move lengths in cells,
-        flat padded index of each node, node of each flat index or -1)."""
+        ``inf`` on closed moves; flat padded index of each node; node of each flat
+        index or -1)."""
         full = self._full_graph()
         return full.graph, full.nodes, full.node_of
 
-    def _full_graph(self) -> _FullGraph:
+    def _full_graph(self) -> MoveGraph:
         with self._lock:
             if self._full is None:
-                self._full = _FullGraph(self)
+                if self._base_full is not None:
+                    self._full = self._base_full.derive(self, self._closed)
+                else:
+                    self._full = MoveGraph(self)
+                    self._base_weights = {}  # weights on another graph's edges
+                self._base_full = None
             return self._full
 
     def dijkstra_field(
@@ -575,12 +576,11 @@ class _GridIndex(_PaddedGrid):
         """Distance field (padded ``(Hp, Wp)``) by SciPy's Dijkstra on the full graph;
         ``weights`` replaces the move lengths (same order as the graph's data); cells
         farther than ``limit`` (same unit) stay ``inf``, and Dijkstra stops there."""
-        graph, nodes, node_of = self.full_graph()
-        if weights is not None:
-            graph = csr_array((weights, graph.indices, graph.indptr), shape=graph.shape)
-        d = dijkstra(graph, indices=int(node_of[fg]), limit=limit)
+        full = self._full_graph()
+        graph = full.graph if weights is None else full.with_data(weights)
+        d = dijkstra(graph, indices=int(full.node_of[fg]), limit=limit)
         out = np.full(self.N, np.inf)
-        out[nodes] = d
+        out[full.nodes] = d
         return out.reshape(self.Hp, self.Wp)
 
     def clearance_weights(self, clearance: ClearanceCost, cell_size: float) -> np.ndarray:
@@ -588,13 +588,19 @@ class _GridIndex(_PaddedGrid):
         key = (clearance, cell_size)
         with self._lock:
             if key in self._weights:
-                return self._weights[key]
-        weights = self._full_graph().clearance_weights(clearance, cell_size)
+                return self._weights[key].costs
+        full = self._full_graph()
+        base = self._base_weights.get(key)
+        if base is not None:
+            weights = full.derive_weights(base, self._closed, clearance, cell_size)
+        else:
+            weights = full.clearance_weights(clearance, cell_size)
         with self._lock:
+            self._base_weights = {}
             self._weights[key] = weights
             while len(self._weights) > 2:
                 self._weights.pop(next(iter(self._weights)))
-        return weights
+        return weights.costs
 
 
 def _shift(x: np.ndarray, k: int) -> np.ndarray:
@@ -661,6 +667,9 @@ class _IndexCache:
                 self._items.move_to_end(key)
                 return index
         index = _GridIndex(free)
+        with self._lock:
+            held = list(self._items.values()) + list(self._pinned.values())
+        index.adopt(held)
         with self._lock:
             self._items[key] = index
             while len(self._items) > self.maxsize:
@@ -807,7 +816,19 @@ class DistanceFieldCache:
     Fields are keyed by (content of ``free``, goal, ``cell_size``, ``clearance``)
     and returned read-only and shared; at most ``max_fields`` are kept (each is
     ``rows · cols · 8`` bytes: 4.8 MB for 1000 × 600), least recently used first out.
+
+    Asked for a path's field (``start`` given, with ``clearance``), the cache may hold
+    a field cut short: Dijkstra stops at a cost ``limit``, first ``FIRST_REACH`` times
+    the least cost a path from ``start`` could have, then (if the start lies beyond
+    or near the cut) the whole map. A cut field is exact up to the cut, and a path from
+    a start at least two moves inside it reads no cell beyond it (every cell a path
+    from ``start`` steps on or checks is within one move of a cell cheaper than
+    ``d(start)``), so ``extract_path`` gives the path the whole field gives.
     """
+
+    FIRST_REACH = 1.0
+    """A path field's first cut: this many times the octile distance from the start,
+    times the dearest move cost per cell."""
 
     def __init__(self, max_fields: int = 32) -> None:
         if max_fields < 1:
@@ -815,7 +836,7 @@ class DistanceFieldCache:
         self.max_fields = max_fields
         self.hits = 0
         self.misses = 0
-        self._fields: OrderedDict[tuple, np.ndarray] = OrderedDict()
+        self._fields: OrderedDict[tuple, tuple[np.ndarray, float]] = OrderedDict()
         self._lock = threading.Lock()
 
     def __len__(self) -> int:
@@ -832,27 +853,56 @@ class DistanceFieldCache:
         goal: Sequence[int],
         cell_size: float = 1.0,
         clearance: ClearanceCost | None = None,
+        *,
+        start: Sequence[int] | None = None,
     ) -> np.ndarray:
-        """``distance_field(free, goal, cell_size, clearance)``, computed once (read-only)."""
+        """``distance_field(free, goal, cell_size, clearance)``, computed once (read-only);
+        with ``start`` and ``clearance``, possibly cut beyond what a path from
+        ``start`` reads (``inf`` there; see the class doc)."""
         free = _free_array(free)
         g = _goal_cell(free, goal, cell_size)
         map_key = _map_key(free)
         key = (map_key, g, float(cell_size), clearance)
+        cut = start is not None and clearance is not None
+        margin = 2.0 * SQRT2 * cell_size * (1.0 + clearance.weight) if cut else 0.0
         with self._lock:
             hit = self._fields.get(key)
-            if hit is not None:
+            if hit is not None and (hit[1] == math.inf or cut and _inside(hit, start, margin)):
                 self._fields.move_to_end(key)
                 self.hits += 1
-                return hit
+                return hit[0]
         index = _INDEXES.get(free, map_key)
-        out = _field(index, g, cell_size, clearance)
-        out.setflags(write=False)
+        entry = None
+        if cut:
+            octile = _octile(start, g) * cell_size
+            limit = self.FIRST_REACH * octile * (1.0 + clearance.weight) + 2.0 * margin
+            entry = (_field(index, g, cell_size, clearance, limit), limit)
+            if not _inside(entry, start, margin):
+                entry = None
+        if entry is None:
+            entry = (_field(index, g, cell_size, clearance), math.inf)
+        entry[0].setflags(write=False)
         with self._lock:
             self.misses += 1
-            self._fields[key] = out
+            self._fields[key] = entry
             while len(self._fields) > self.max_fields:
                 self._fields.popitem(last=False)
-        return out
+        return entry[0]
+
+
+def _octile(a: Sequence[int], b: Sequence[int]) -> float:
+    """Octile distance between two cells, cells."""
+    dr, dc = abs(int(a[0]) - int(b[0])), abs(int(a[1]) - int(b[1]))
+    return max(dr, dc) + (SQRT2 - 1.0) * min(dr, dc)
+
+
+def _inside(entry: tuple[np.ndarray, float], start: Sequence[int], margin: float) -> bool:
+    """Whether a (field, cut) holds ``start`` at least ``margin`` inside its cut."""
+    field, limit = entry
+    r, c = int(start[0]), int(start[1])
+    if not (0 <= r < field.shape[0] and 0 <= c < field.shape[1]):
+        return False
+    return bool(field[r, c] + margin <= limit)
 
 
 # Moves as (d_row, d_col, length in cells), straight ones first.

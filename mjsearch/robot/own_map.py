@@ -44,7 +44,11 @@ class OwnMap:
     def grid(self) -> GridMap:
         """The robot's map: the prior plus its marks."""
         if self._stale:
-            self._grid = self.prior.with_obstacles(self.marks)
+            # From the last map when the marks only grew (cheaper: only the new marks
+            # are worked in), else from the prior; the same map either way.
+            last = self._grid
+            grew = not np.any(last.occupied & ~self.prior.occupied & ~self.marks)
+            self._grid = (last if grew else self.prior).with_obstacles(self.marks)
             self._stale = False
         return self._grid
 

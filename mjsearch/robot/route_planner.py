@@ -102,7 +102,7 @@ class RoutePlanner:
         res = self.resolution
         try:
             if cached:
-                dist = self.fields.get(free, goal, res, cfg.path_clearance)
+                dist = self.fields.get(free, goal, res, cfg.path_clearance, start=start)
             else:
                 dist = distance_field(free, goal, res, cfg.path_clearance, limit=limit)
             path = extract_path(dist, start)

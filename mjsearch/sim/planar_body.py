@@ -171,7 +171,8 @@ class PlanarLaser:
         if len(beams) == 0:
             return _no_beams(t, self.config.range_m)
         bearings = pose.yaw + self.fan[beams]
-        ranges = self.truth.ranges(origin, bearings, self.config.range_m)
+        # Hits beyond the marking range mark nothing: the rays stop there.
+        ranges = self.truth.ranges(origin, bearings, min(self.config.range_m, self.reach_m))
         self.beams_cast += len(beams)
         hit = np.isfinite(ranges)
         ranges = np.where(hit, ranges, self.config.range_m)

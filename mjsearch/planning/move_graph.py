@@ -1,0 +1,179 @@
+"""The whole 8-connected move graph of one grid, and how to update it when cells close.
+
+A robot's own map is the prior map with a few more blocked cells each time its laser
+marks something, and every such map needs its move graph (for Dijkstra) and its
+clearance-cost weights. Building them costs about as much as a Dijkstra over the whole
+map; *deriving* them from the last map's, where only cells near the change can differ,
+costs a small fraction of that, and gives the same numbers:
+
+- A derived graph keeps the nodes and edges of the graph it came from; a move the new
+  grid no longer allows gets the length ``inf``, which Dijkstra never relaxes. With
+  positive lengths Dijkstra's distances are the least fixed point of
+  ``d(v) = min_u d(u) + w(u, v)`` in floating point, which does not depend on which
+  dead edges or unreachable nodes the graph holds, so the fields are bit-identical to
+  those of a graph built for the new grid.
+- The clearance of a cell (distance to the nearest non-free cell) on the new grid is
+  the smaller of its old clearance and its distance to the newly closed cells, and a
+  Euclidean distance transform is exact, so the clearances, penalties and move costs
+  recomputed near the change are the very values a full rebuild gives; beyond the
+  penalty's radius nothing changes.
+
+The grid is a padded flat grid (``wavefront._PaddedGrid``): ``fp`` (flat free cells,
+one blocked cell round the grid), ``N``, ``Hp``, ``Wp``, ``free2``, ``moves()`` and
+``step_ok()``. Lengths and costs are in cells.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import csr_array
+
+
+class MoveGraph:
+    """The 8-connected graph over the free cells of ``grid`` (built from scratch).
+
+    Attributes:
+        graph: CSR of move lengths (cells; ``inf`` on moves closed since the build).
+        nodes: flat padded index of each node.
+        node_of: the node of each flat index, or -1.
+        edge_at: ``(nodes, 8)`` position in the graph's data of each (node, move) of
+            the built grid, or -1 where that grid did not allow the move.
+    """
+
+    def __init__(self, grid) -> None:
+        self.grid = grid
+        fp = grid.fp
+        nodes = np.flatnonzero(fp)
+        node_of = np.full(fp.size, -1, dtype=np.int32)
+        node_of[nodes] = np.arange(nodes.size, dtype=np.int32)
+        ok = np.empty((nodes.size, 8), dtype=bool)
+        nbr = np.empty((nodes.size, 8), dtype=np.int32)
+        moves = grid.moves()
+        for k, (step, _) in enumerate(moves):
+            ok[:, k] = grid.step_ok(nodes, step)
+            nbr[:, k] = node_of[nodes + step]
+        indptr = np.zeros(nodes.size + 1, dtype=np.int64)
+        np.cumsum(ok.sum(axis=1), out=indptr[1:])
+        n_edges = int(indptr[-1])
+        # 32-bit indices spare SciPy's Dijkstra a conversion of the whole graph per call.
+        index_type = np.int32 if n_edges < 2**31 else np.int64
+        self.indices = nbr[ok].astype(index_type)
+        self.indptr = indptr.astype(index_type)
+        self.edge_at = np.full(ok.shape, -1, dtype=np.int64)
+        self.edge_at[ok] = np.arange(n_edges)
+        self.lengths = np.broadcast_to(np.array([ln for _, ln in moves]), ok.shape)[ok]
+        self.nodes, self.node_of = nodes, node_of
+        self.graph = self._csr(self.lengths)
+
+    def _csr(self, data: np.ndarray) -> csr_array:
+        n = self.nodes.size
+        return csr_array((data, self.indices, self.indptr), shape=(n, n))
+
+    def with_data(self, data: np.ndarray) -> csr_array:
+        """The graph with ``data`` (same order as :attr:`graph`'s) as its edge weights."""
+        return self._csr(data)
+
+    # -- derivation ----------------------------------------------------------------
+    def derive(self, grid, closed: np.ndarray) -> MoveGraph:
+        """The graph of ``grid``, whose free cells are this graph's grid's less the
+        flat padded indices ``closed``: the same nodes and edges, lengths updated
+        within one cell of ``closed``."""
+        new = copy.copy(self)
+        new.grid = grid
+        near = self._nodes_near(closed, 1)
+        lengths = self.lengths.copy()
+        for k, (step, ln) in enumerate(grid.moves()):
+            at = self.edge_at[near, k]
+            has = at >= 0
+            ok = grid.step_ok(self.nodes[near[has]], step)
+            lengths[at[has]] = np.where(ok, ln, np.inf)
+        new.lengths = lengths
+        new.graph = new._csr(lengths)
+        return new
+
+    def _nodes_near(self, cells: np.ndarray, pad: int) -> np.ndarray:
+        """Nodes in the bounding box of the flat padded ``cells``, widened by ``pad``."""
+        window = _window(cells, self.grid, pad)
+        rows = np.arange(window[0].start, window[0].stop)
+        cols = np.arange(window[1].start, window[1].stop)
+        ids = self.node_of[(rows[:, None] * self.grid.Wp + cols[None, :]).ravel()]
+        return ids[ids >= 0]
+
+    # -- clearance cost --------------------------------------------------------------
+    def clearance_weights(self, clearance, cell_size: float) -> ClearanceWeights:
+        """Move costs under ``clearance`` (a ``wavefront.ClearanceCost``), from scratch."""
+        grid = self.grid
+        metres = ndimage.distance_transform_edt(grid.free2) * cell_size
+        penalty = np.zeros(grid.fp.size)
+        p2 = penalty[: grid.N].reshape(grid.Hp, grid.Wp)
+        p2[1:-1, 1:-1] = clearance.penalty_of(metres[1:-1, 1:-1])
+        costs = np.empty(self.edge_at.shape)
+        nodes = self.nodes
+        here = 1.0 + 0.5 * penalty[nodes]
+        for k, (step, ln) in enumerate(grid.moves()):
+            np.multiply(here + 0.5 * penalty[nodes + step], ln, out=costs[:, k])
+        costs = costs[self.edge_at >= 0]
+        costs[np.isinf(self.lengths)] = np.inf  # moves closed since the build
+        return ClearanceWeights(costs, metres, penalty)
+
+    def derive_weights(
+        self, base: ClearanceWeights, closed: np.ndarray, clearance, cell_size: float
+    ) -> ClearanceWeights:
+        """The move costs of this (derived) graph's grid under ``clearance``, from
+        ``base``, those of the grid it was derived from, whose free cells were these
+        plus the flat padded indices ``closed``."""
+        grid = self.grid
+        reach = math.ceil(clearance.radius / cell_size)
+        # Penalties change within ``reach`` cells of a closed cell; move costs within
+        # one more; the clearances they read, one more again.
+        window = _window(closed, grid, reach + 3)
+        metres = base.metres.copy()
+        local = np.ones(metres[window].shape, dtype=bool)
+        rows, cols = np.divmod(closed, grid.Wp)
+        local[rows - window[0].start, cols - window[1].start] = False
+        np.minimum(
+            metres[window], ndimage.distance_transform_edt(local) * cell_size, out=metres[window]
+        )
+        penalty = base.penalty.copy()
+        p2 = penalty[: grid.N].reshape(grid.Hp, grid.Wp)
+        p2[window] = clearance.penalty_of(metres[window])
+        p2[0, :] = p2[-1, :] = 0.0
+        p2[:, 0] = p2[:, -1] = 0.0
+        costs = base.costs.copy()
+        near = self._nodes_near(closed, reach + 2)
+        here = 1.0 + 0.5 * penalty[self.nodes[near]]
+        for k, (step, ln) in enumerate(grid.moves()):
+            at = self.edge_at[near, k]
+            has = at >= 0
+            u = self.nodes[near[has]]
+            cost = (here[has] + 0.5 * penalty[u + step]) * ln
+            costs[at[has]] = np.where(grid.step_ok(u, step), cost, np.inf)
+        return ClearanceWeights(costs, metres, penalty)
+
+
+class ClearanceWeights:
+    """One grid's move costs under a clearance cost, with what deriving them needs.
+
+    Attributes:
+        costs: move costs (cells) in the graph's data order; ``inf`` on closed moves.
+        metres: ``(Hp, Wp)`` clearance of each padded cell, m (0 on non-free cells).
+        penalty: flat padded penalty of each cell (extra m per m; 0 on the border).
+    """
+
+    __slots__ = ("costs", "metres", "penalty")
+
+    def __init__(self, costs: np.ndarray, metres: np.ndarray, penalty: np.ndarray) -> None:
+        self.costs, self.metres, self.penalty = costs, metres, penalty
+
+
+def _window(cells: np.ndarray, grid, pad: int) -> tuple[slice, slice]:
+    """The padded grid's bounding box of the flat ``cells``, widened by ``pad``."""
+    rows, cols = np.divmod(cells, grid.Wp)
+    return (
+        slice(max(int(rows.min()) - pad, 0), min(int(rows.max()) + pad + 1, grid.Hp)),
+        slice(max(int(cols.min()) - pad, 0), min(int(cols.max()) + pad + 1, grid.Wp)),
+    )

@@ -1,0 +1,143 @@
+"""Maps derived from the last one (laser marks) give the very numbers a rebuild gives.
+
+A robot's own map gains a few blocked cells at a time; its move graph, clearance
+weights, C-space and path fields are derived from the last map's near the change
+(``planning/move_graph.py``, ``GridMap.with_obstacles``) and a path's field may be
+cut short (``DistanceFieldCache``). Each is checked bit for bit against a build from
+scratch, so full-physics and planar runs stay the same.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mjsearch.planning import wavefront as wf
+from mjsearch.planning.grid import GridMap
+from mjsearch.planning.wavefront import ClearanceCost, DistanceFieldCache, extract_path
+
+CLEARANCE = ClearanceCost(radius=0.45, weight=1.0)
+RES = 0.05
+
+
+def office_like(seed: int, shape=(300, 280)) -> np.ndarray:
+    """Occupied cells: walls with doors and some furniture, above the cache size."""
+    rng = np.random.default_rng(seed)
+    occ = np.zeros(shape, dtype=bool)
+    occ[:, :2] = occ[:, -2:] = occ[:2, :] = occ[-2:, :] = True
+    for r in range(60, shape[0], 80):
+        occ[r : r + 2, :] = True
+        for c in rng.integers(10, shape[1] - 30, size=2):
+            occ[r : r + 2, c : c + 20] = False  # doors
+    for _ in range(25):
+        r, c = rng.integers(5, shape[0] - 10), rng.integers(5, shape[1] - 10)
+        occ[r : r + rng.integers(2, 9), c : c + rng.integers(2, 9)] = True
+    return occ
+
+
+def close_patches(free: np.ndarray, rng, n: int) -> np.ndarray:
+    """``free`` with ``n`` small patches of free cells blocked (laser marks)."""
+    out = free.copy()
+    cells = np.argwhere(free)
+    for _ in range(n):
+        r, c = cells[rng.integers(len(cells))]
+        out[max(r - 3, 0) : r + rng.integers(1, 5), max(c - 2, 0) : c + rng.integers(1, 5)] = False
+    return out
+
+
+def goals_on(free: np.ndarray, rng, n: int) -> list[int]:
+    cells = np.argwhere(free)
+    picks = cells[rng.integers(len(cells), size=n)]
+    return [(int(r) + 1) * (free.shape[1] + 2) + int(c) + 1 for r, c in picks]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_derived_move_graph_gives_the_fields_of_a_fresh_one(seed) -> None:
+    rng = np.random.default_rng(seed)
+    free = GridMap((0.0, 0.0), RES, office_like(seed), 0.2).free.copy()
+    wf.start_session([free])
+    base = wf._INDEXES.get(free)
+    base.clearance_weights(CLEARANCE, RES)
+    current = free
+    derived_any = False
+    for step in range(4):  # a chain: each map derived from the one before
+        current = close_patches(current, rng, 1 if step % 2 else 3)
+        derived = wf._INDEXES.get(current)
+        derived_any |= derived._base_full is not None
+        fresh = wf._GridIndex(current)
+        weights = derived.clearance_weights(CLEARANCE, RES)
+        fresh_weights = fresh.clearance_weights(CLEARANCE, RES)
+        assert derived._full.nodes.size > fresh._full.nodes.size  # the base's nodes, kept
+        for fg in goals_on(current, rng, 2):
+            np.testing.assert_array_equal(
+                derived.dijkstra_field(fg, weights), fresh.dijkstra_field(fg, fresh_weights)
+            )
+            np.testing.assert_array_equal(derived.dijkstra_field(fg), fresh.dijkstra_field(fg))
+            np.testing.assert_array_equal(
+                derived.dijkstra_field(fg, weights, 80.0),
+                fresh.dijkstra_field(fg, fresh_weights, 80.0),
+            )
+    assert derived_any
+
+
+def test_an_index_adopts_only_a_map_that_holds_all_its_free_cells() -> None:
+    free = GridMap((0.0, 0.0), RES, office_like(2), 0.2).free.copy()
+    wf.start_session([free])
+    base = wf._INDEXES.get(free)
+    base.full_graph()
+    more = close_patches(free, np.random.default_rng(0), 1)
+    r, c = np.argwhere(~free[1:-1, 1:-1])[0] + 1
+    more[r, c] = True  # a cell the base lacks: the base cannot be its parent
+    index = wf._INDEXES.get(more)
+    assert index._base_full is None
+    fewer = close_patches(free, np.random.default_rng(1), 2)
+    assert wf._INDEXES.get(fewer)._base_full is base._full
+
+
+def test_a_derived_grid_map_has_the_c_space_of_a_fresh_one() -> None:
+    rng = np.random.default_rng(4)
+    grid = GridMap((1.0, -2.0), RES, office_like(3), 0.21)
+    assert grid.blocked.any()  # the first map's C-space, at hand
+    for _ in range(12):
+        extra = np.zeros(grid.shape, dtype=bool)
+        for _ in range(rng.integers(1, 4)):
+            r, c = rng.integers(0, grid.shape[0]), rng.integers(0, grid.shape[1])
+            extra[r : r + rng.integers(1, 8), c : c + rng.integers(1, 8)] = True
+        derived = grid.with_obstacles(extra)
+        assert "blocked" in derived.__dict__  # derived, not rebuilt
+        fresh = GridMap(grid.origin, RES, grid.occupied | extra, grid.inflation_radius)
+        np.testing.assert_array_equal(derived.blocked, fresh.blocked)
+        np.testing.assert_array_equal(derived.free, fresh.free)
+        np.testing.assert_array_equal(derived.clearance, fresh.clearance)
+        grid = derived
+
+
+def test_a_cut_path_field_gives_the_path_of_the_whole_field() -> None:
+    rng = np.random.default_rng(5)
+    free = GridMap((0.0, 0.0), RES, office_like(5), 0.2).free.copy()
+    wf.start_session([free])
+    cells = np.argwhere(free)
+    cut_seen = 0
+    for _ in range(12):
+        goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+        whole = wf.distance_field(free, goal, RES, CLEARANCE)
+        if not math.isfinite(whole[start]):
+            continue
+        cache = DistanceFieldCache(max_fields=4)
+        field = cache.get(free, goal, RES, CLEARANCE, start=start)
+        cut_seen += int(np.isinf(field).sum() > np.isinf(whole).sum())
+        np.testing.assert_array_equal(extract_path(field, start), extract_path(whole, start))
+        finite = np.isfinite(field)
+        np.testing.assert_array_equal(field[finite], whole[finite])  # exact up to the cut
+        # A start beyond the cut gets a field that holds it (the kept one is replaced).
+        beyond = np.argwhere(np.isinf(field) & np.isfinite(whole))
+        if len(beyond):
+            far = tuple(int(v) for v in beyond[len(beyond) // 2])
+            again = cache.get(free, goal, RES, CLEARANCE, start=far)
+            assert again is not field and math.isfinite(again[far])
+            np.testing.assert_array_equal(extract_path(again, far), extract_path(whole, far))
+        # Without a start, the whole field.
+        np.testing.assert_array_equal(cache.get(free, goal, RES, CLEARANCE), whole)
+    assert cut_seen >= 3  # most near goals are cut

@@ -13,10 +13,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from mjsearch.planning import wavefront as wf
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.wavefront import ClearanceCost, DistanceFieldCache, extract_path
+from mjsearch.robot.route_planner import deep_cells
 
 CLEARANCE = ClearanceCost(radius=0.45, weight=1.0)
 RES = 0.05
@@ -141,3 +143,22 @@ def test_a_cut_path_field_gives_the_path_of_the_whole_field() -> None:
         # Without a start, the whole field.
         np.testing.assert_array_equal(cache.get(free, goal, RES, CLEARANCE), whole)
     assert cut_seen >= 3  # most near goals are cut
+
+
+def test_deep_cells_answer_as_a_transform_of_the_whole_map() -> None:
+    rng = np.random.default_rng(6)
+    free = ~GridMap((0.0, 0.0), RES, office_like(6), 0.2).blocked
+    whole = ndimage.distance_transform_edt(free) * RES > 0.1
+    h, w = free.shape
+    for _ in range(200):
+        r0, c0 = int(rng.integers(0, h - 1)), int(rng.integers(0, w - 1))
+        r1, c1 = int(rng.integers(r0 + 1, h + 1)), int(rng.integers(c0 + 1, w + 1))
+        box = (r0, min(r0 + (r1 - r0) % 60 + 1, h), c0, min(c0 + (c1 - c0) % 60 + 1, w))
+        np.testing.assert_array_equal(
+            deep_cells(free, box, 0.1, RES), whole[box[0] : box[1], box[2] : box[3]]
+        )
+    open_floor = np.ones((40, 30), dtype=bool)  # nothing blocked: as the transform has it
+    np.testing.assert_array_equal(
+        deep_cells(open_floor, (3, 9, 4, 12), 0.1, RES),
+        (ndimage.distance_transform_edt(open_floor) * RES > 0.1)[3:9, 4:12],
+    )

@@ -56,8 +56,6 @@ class RoutePlanner:
         self.resolution = resolution
         self.config = config
         self.fields = fields
-        self._depth_of: GridMap | None = None
-        self._depth_m = np.zeros((0, 0))
 
     def plan(self, grid: GridMap, start, goal) -> np.ndarray | None:
         """Waypoints ``(K, 2)`` in world xy from ``start`` to ``goal`` on ``grid``, or None."""
@@ -67,7 +65,6 @@ class RoutePlanner:
             return None
         cells = None
         hop = math.hypot(goal[0] - start[0], goal[1] - start[1])
-        depth = self._depth(grid)
         if hop < self.config.window_m:
             # A short hop: first a search that stops at a cost a short detour needs
             # (a fraction of the whole map's), or, if the whole map is not prepared
@@ -75,11 +72,11 @@ class RoutePlanner:
             # then, if that finds nothing, the whole map.
             if is_prepared(grid.free):
                 limit = SHORT_HOP_DETOUR * hop + SHORT_HOP_MARGIN_M
-                cells = self.cells(grid.free, s, g, depth, limit=limit)
+                cells = self.cells(grid.free, s, g, limit=limit)
             else:
-                cells = self._window_cells(grid, s, g, depth)
+                cells = self._window_cells(grid, s, g)
         if cells is None:
-            cells = self.cells(grid.free, s, g, depth, cached=True)
+            cells = self.cells(grid.free, s, g, cached=True)
         if cells is None:
             return None
         return waypoints(grid, cells, start, goal)
@@ -89,15 +86,16 @@ class RoutePlanner:
         free: np.ndarray,
         start,
         goal,
-        depth: np.ndarray | None = None,
         *,
         cached: bool = False,
         limit: float | None = None,
+        within: tuple[np.ndarray, int, int] | None = None,
     ) -> np.ndarray | None:
         """Simplified wavefront path (cells) on ``free`` from ``start`` to ``goal``, or
-        None; ``depth`` is ``free``'s distance to blocked cells (m) if known, ``cached``
-        keeps the distance field in :attr:`fields`, ``limit`` (m of cost) is where the
-        search may stop."""
+        None; ``cached`` keeps the distance field in :attr:`fields`, ``limit`` (m of
+        cost) is where the search may stop. ``within`` = (a map, row, col): ``free``
+        is that map's window at (row, col), and shortcuts keep ``simplify_margin_m``
+        off the map's blocked cells, not only the window's."""
         cfg = self.config
         res = self.resolution
         try:
@@ -111,17 +109,19 @@ class RoutePlanner:
         # Shortcuts may cross only cells well inside the free space, or the path's own
         # neighbourhood (so that every step of the path itself stays allowed). Every
         # shortcut lies within the path's bounding box: work on that (plus one cell).
-        if depth is None:
-            depth = ndimage.distance_transform_edt(free) * res
         r0, c0 = np.maximum(path.min(axis=0) - 1, 0)
         r1, c1 = path.max(axis=0) + 2
-        free, depth = free[r0:r1, c0:c1], depth[r0:r1, c0:c1]
+        r1, c1 = min(r1, free.shape[0]), min(c1, free.shape[1])
+        deep_map, dr, dc = within if within is not None else (free, 0, 0)
+        box = (r0 + dr, r1 + dr, c0 + dc, c1 + dc)
+        deep = deep_cells(deep_map, box, cfg.simplify_margin_m, res)
+        free = free[r0:r1, c0:c1]
         own = np.zeros(free.shape, dtype=bool)
         own[path[:, 0] - r0, path[:, 1] - c0] = True
-        allowed = free & ((depth > cfg.simplify_margin_m) | ndimage.binary_dilation(own, _BOX3))
+        allowed = free & (deep | ndimage.binary_dilation(own, _BOX3))
         return simplify_path(path - [r0, c0], allowed) + [r0, c0]
 
-    def _window_cells(self, grid: GridMap, s, g, depth: np.ndarray) -> np.ndarray | None:
+    def _window_cells(self, grid: GridMap, s, g) -> np.ndarray | None:
         """Path cells from ``s`` to ``g`` planned on a window of ``grid``, ``window_m``
         round both, or None."""
         pad = int(math.ceil(self.config.window_m / grid.resolution))
@@ -130,16 +130,8 @@ class RoutePlanner:
         c1 = min(max(s[1], g[1]) + pad + 1, grid.shape[1])
         window = grid.free[r0:r1, c0:c1]
         local = (s[0] - r0, s[1] - c0), (g[0] - r0, g[1] - c0)
-        cells = self.cells(window, *local, depth[r0:r1, c0:c1])
+        cells = self.cells(window, *local, within=(grid.free, r0, c0))
         return None if cells is None else cells + [r0, c0]
-
-    def _depth(self, grid: GridMap) -> np.ndarray:
-        """Distance (m) from each free cell of ``grid`` to its nearest blocked cell,
-        kept until the map changes."""
-        if self._depth_of is not grid:
-            self._depth_of = grid
-            self._depth_m = ndimage.distance_transform_edt(grid.free) * grid.resolution
-        return self._depth_m
 
     # -- where to stand --------------------------------------------------------------
     def free_cell(self, grid: GridMap, x: float, y: float) -> tuple[int, int] | None:
@@ -166,6 +158,26 @@ class RoutePlanner:
         if best is None:
             best = nearest_cell(grid, x, y, cfg.stand_search_m, grid.free, grid.clearance)
         return (x, y) if best is None else grid.cell_to_world(*best)
+
+
+def deep_cells(
+    free: np.ndarray, box: tuple[int, int, int, int], margin: float, res: float
+) -> np.ndarray:
+    """Per cell of ``free[r0:r1, c0:c1]`` (``box`` = r0, r1, c0, c1): is it farther than
+    ``margin`` (m) from every blocked cell of ``free`` (cells of ``res`` m)? Worked on
+    the box widened by the margin: a blocked cell nearer than that lies inside it, so
+    the answer is the one a distance transform of all of ``free`` gives."""
+    r0, r1, c0, c1 = box
+    pad = int(math.ceil(margin / res)) + 1
+    h, w = free.shape
+    top, left = max(r0 - pad, 0), max(c0 - pad, 0)
+    crop = free[top : min(r1 + pad, h), left : min(c1 + pad, w)]
+    if crop.all():
+        if free.all():  # no blocked cell at all: as the whole transform has it
+            return ndimage.distance_transform_edt(free)[r0:r1, c0:c1] * res > margin
+        return np.ones((r1 - r0, c1 - c0), dtype=bool)
+    deep = ndimage.distance_transform_edt(crop) * res > margin
+    return deep[r0 - top : r1 - top, c0 - left : c1 - left]
 
 
 def waypoints(grid: GridMap, cells: np.ndarray, start, goal) -> np.ndarray:

@@ -9,7 +9,9 @@ scratch, so full-physics and planar runs stay the same.
 
 from __future__ import annotations
 
+import gc
 import math
+import weakref
 
 import numpy as np
 import pytest
@@ -162,3 +164,17 @@ def test_deep_cells_answer_as_a_transform_of_the_whole_map() -> None:
         deep_cells(open_floor, (3, 9, 4, 12), 0.1, RES),
         (ndimage.distance_transform_edt(open_floor) * RES > 0.1)[3:9, 4:12],
     )
+
+
+def test_a_dropped_index_is_freed_without_the_garbage_collector() -> None:
+    free = GridMap((0.0, 0.0), RES, office_like(7), 0.2).free.copy()
+    index = wf._GridIndex(free)
+    index.field((150, 140))  # the subgoal machinery
+    index.clearance_weights(CLEARANCE, RES)  # the move graph and its weights
+    gone = weakref.ref(index)
+    gc.disable()
+    try:
+        del index
+        assert gone() is None  # no cycle holds it (or its hundreds of MB in a large world)
+    finally:
+        gc.enable()

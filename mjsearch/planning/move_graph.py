@@ -45,7 +45,9 @@ class MoveGraph:
     """
 
     def __init__(self, grid) -> None:
-        self.grid = grid
+        # Only the grid's shape is kept: the grid (an index) owns its graph, and a
+        # reference back would make a cycle that only the garbage collector frees.
+        self.Hp, self.Wp = grid.Hp, grid.Wp
         fp = grid.fp
         nodes = np.flatnonzero(fp)
         node_of = np.full(fp.size, -1, dtype=np.int32)
@@ -83,7 +85,6 @@ class MoveGraph:
         flat padded indices ``closed``: the same nodes and edges, lengths updated
         within one cell of ``closed``."""
         new = copy.copy(self)
-        new.grid = grid
         near = self._nodes_near(closed, 1)
         lengths = self.lengths.copy()
         for k, (step, ln) in enumerate(grid.moves()):
@@ -97,16 +98,16 @@ class MoveGraph:
 
     def _nodes_near(self, cells: np.ndarray, pad: int) -> np.ndarray:
         """Nodes in the bounding box of the flat padded ``cells``, widened by ``pad``."""
-        window = _window(cells, self.grid, pad)
+        window = _window(cells, self.Hp, self.Wp, pad)
         rows = np.arange(window[0].start, window[0].stop)
         cols = np.arange(window[1].start, window[1].stop)
-        ids = self.node_of[(rows[:, None] * self.grid.Wp + cols[None, :]).ravel()]
+        ids = self.node_of[(rows[:, None] * self.Wp + cols[None, :]).ravel()]
         return ids[ids >= 0]
 
     # -- clearance cost --------------------------------------------------------------
-    def clearance_weights(self, clearance, cell_size: float) -> ClearanceWeights:
-        """Move costs under ``clearance`` (a ``wavefront.ClearanceCost``), from scratch."""
-        grid = self.grid
+    def clearance_weights(self, grid, clearance, cell_size: float) -> ClearanceWeights:
+        """Move costs on ``grid`` (this graph's) under ``clearance`` (a
+        ``wavefront.ClearanceCost``), from scratch."""
         metres = ndimage.distance_transform_edt(grid.free2) * cell_size
         penalty = np.zeros(grid.fp.size)
         p2 = penalty[: grid.N].reshape(grid.Hp, grid.Wp)
@@ -121,16 +122,15 @@ class MoveGraph:
         return ClearanceWeights(costs, metres, penalty)
 
     def derive_weights(
-        self, base: ClearanceWeights, closed: np.ndarray, clearance, cell_size: float
+        self, grid, base: ClearanceWeights, closed: np.ndarray, clearance, cell_size: float
     ) -> ClearanceWeights:
-        """The move costs of this (derived) graph's grid under ``clearance``, from
+        """The move costs on ``grid`` (this derived graph's) under ``clearance``, from
         ``base``, those of the grid it was derived from, whose free cells were these
         plus the flat padded indices ``closed``."""
-        grid = self.grid
         reach = math.ceil(clearance.radius / cell_size)
         # Penalties change within ``reach`` cells of a closed cell; move costs within
         # one more; the clearances they read, one more again.
-        window = _window(closed, grid, reach + 3)
+        window = _window(closed, grid.Hp, grid.Wp, reach + 3)
         metres = base.metres.copy()
         local = np.ones(metres[window].shape, dtype=bool)
         rows, cols = np.divmod(closed, grid.Wp)
@@ -170,10 +170,10 @@ class ClearanceWeights:
         self.costs, self.metres, self.penalty = costs, metres, penalty
 
 
-def _window(cells: np.ndarray, grid, pad: int) -> tuple[slice, slice]:
-    """The padded grid's bounding box of the flat ``cells``, widened by ``pad``."""
-    rows, cols = np.divmod(cells, grid.Wp)
+def _window(cells: np.ndarray, hp: int, wp: int, pad: int) -> tuple[slice, slice]:
+    """The bounding box of the flat ``cells`` of an ``(hp, wp)`` grid, widened by ``pad``."""
+    rows, cols = np.divmod(cells, wp)
     return (
-        slice(max(int(rows.min()) - pad, 0), min(int(rows.max()) + pad + 1, grid.Hp)),
-        slice(max(int(cols.min()) - pad, 0), min(int(cols.max()) + pad + 1, grid.Wp)),
+        slice(max(int(rows.min()) - pad, 0), min(int(rows.max()) + pad + 1, hp)),
+        slice(max(int(cols.min()) - pad, 0), min(int(cols.max()) + pad + 1, wp)),
     )

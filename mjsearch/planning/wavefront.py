@@ -52,6 +52,7 @@ from __future__ import annotations
 import hashlib
 import math
 import threading
+import weakref
 from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -235,7 +236,9 @@ class _SubgoalGraph:
     """
 
     def __init__(self, grid: _PaddedGrid) -> None:
-        self.grid = grid
+        # A proxy: the grid (an index) owns its subgoals, and a plain reference back
+        # would make a cycle that only the garbage collector frees.
+        self.grid = weakref.proxy(grid)
         self.mask = np.zeros_like(grid.fp)
         self.mask[: grid.N] = _subgoal_mask(grid.free2).ravel()
         self.sub = np.flatnonzero(self.mask)
@@ -592,9 +595,9 @@ class _GridIndex(_PaddedGrid):
         full = self._full_graph()
         base = self._base_weights.get(key)
         if base is not None:
-            weights = full.derive_weights(base, self._closed, clearance, cell_size)
+            weights = full.derive_weights(self, base, self._closed, clearance, cell_size)
         else:
-            weights = full.clearance_weights(clearance, cell_size)
+            weights = full.clearance_weights(self, clearance, cell_size)
         with self._lock:
             self._base_weights = {}
             self._weights[key] = weights

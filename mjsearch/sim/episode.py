@@ -57,7 +57,7 @@ from mjsearch.sim.result import Startup
 from mjsearch.sim.search_world import SearchWorld, prepare, run_targets
 from mjsearch.sim.sensing import InlineSensing, SidecarSensing
 from mjsearch.sim.targets import Target
-from mjsearch.sim.team_tasks import TeamTasks, make_coordinator
+from mjsearch.sim.team_tasks import make_team
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.sim.touches import TouchCounter
 from mjsearch.world.attach import attach_robot, robot_prefix, set_camera_fovy
@@ -202,17 +202,15 @@ class Episode:
         )
 
     def _make_coordinator(self) -> None:
-        config = self.config
-        self.coordinator = make_coordinator(
-            config, self.search, len(self.targets), self.rng, self.speed_scale
-        )
-        self.team_tasks = TeamTasks(
-            self.coordinator,
-            self.navigators,
+        self.coordinator, self.team_tasks = make_team(
+            self.config,
             self.search,
+            len(self.targets),
+            self.rng,
+            self.speed_scale,
+            self.navigators,
             self.travel,
             lambda: float(self.data.time),
-            config.failures,
             lambda k: self.navigators[k].robot.halt(),
         )
 

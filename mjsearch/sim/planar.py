@@ -54,7 +54,7 @@ from mjsearch.sim.planar_lookout import PlanarLookout
 from mjsearch.sim.result import Startup, robot_run_result
 from mjsearch.sim.search_world import TARGET_RADIUS_M, prepare, run_targets
 from mjsearch.sim.targets import Target
-from mjsearch.sim.team_tasks import TeamTasks, make_coordinator
+from mjsearch.sim.team_tasks import make_team
 from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.world.rasterize import rasterize
 from mjsearch.world.semantics import World, load_world
@@ -187,17 +187,15 @@ class PlanarEpisode:
         )
 
     def _make_coordinator(self) -> None:
-        config = self.config
-        self.coordinator = make_coordinator(
-            config, self.search, len(self.targets), self.rng, self.speed_scale
-        )
-        self.team_tasks = TeamTasks(
-            self.coordinator,
-            self.navigators,
+        self.coordinator, self.team_tasks = make_team(
+            self.config,
             self.search,
+            len(self.targets),
+            self.rng,
+            self.speed_scale,
+            self.navigators,
             self.travel,
             lambda: self.time,
-            config.failures,
             lambda k: self.bodies[k].halt(),
         )
 

@@ -150,7 +150,6 @@ class PlanarLaser:
         self.laser: Scan | None = None
         self.sonar: Scan | None = None
         self._next = -math.inf
-        self.scans = 0
         self.beams_cast = 0
 
     def poll(self, t: float, pose: Pose) -> bool:
@@ -160,7 +159,6 @@ class PlanarLaser:
         period = 1.0 / self.config.rate_hz
         self._next = self._next + period if self._next + period > t + 1e-9 else t + period
         self.laser = self.scan(t, pose)
-        self.scans += 1
         return True
 
     def scan(self, t: float, pose: Pose) -> Scan:

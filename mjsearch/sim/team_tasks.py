@@ -73,6 +73,24 @@ def make_coordinator(
     )
 
 
+def make_team(
+    config: RunConfig,
+    search: SearchWorld,
+    n_targets: int,
+    rng: np.random.Generator,
+    speed_scale: np.ndarray | None,
+    navigators: Sequence,
+    travel: Callable,
+    clock: Callable[[], float],
+    halt: Callable[[int], None],
+) -> tuple[Coordinator, TeamTasks]:
+    """The coordinator of a robot-level run (``make_coordinator``) and the team's
+    tasks between it and ``navigators`` (``TeamTasks``; ``config.failures`` due)."""
+    coordinator = make_coordinator(config, search, n_targets, rng, speed_scale)
+    tasks = TeamTasks(coordinator, navigators, search, travel, clock, config.failures, halt)
+    return coordinator, tasks
+
+
 class TeamTasks:
     """The team's tasks between ``coordinator`` and ``navigators``.
 

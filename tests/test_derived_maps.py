@@ -20,7 +20,7 @@ from scipy import ndimage
 from mjsearch.planning import wavefront as wf
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.wavefront import ClearanceCost, DistanceFieldCache, extract_path
-from mjsearch.robot.route_planner import deep_cells
+from mjsearch.robot.route_planner import RoutePlanner, deep_cells, nearest_cell
 
 CLEARANCE = ClearanceCost(radius=0.45, weight=1.0)
 RES = 0.05
@@ -178,3 +178,50 @@ def test_a_dropped_index_is_freed_without_the_garbage_collector() -> None:
         assert gone() is None  # no cycle holds it (or its hundreds of MB in a large world)
     finally:
         gc.enable()
+
+
+def test_clearance_in_a_window_is_the_map_clearance_up_to_its_reach() -> None:
+    rng = np.random.default_rng(8)
+    occupied = office_like(8)
+    h, w = occupied.shape
+    whole = GridMap((0.0, 0.0), RES, occupied, 0.2).clearance
+    for _ in range(200):
+        r0, c0 = int(rng.integers(0, h)), int(rng.integers(0, w))
+        rows = slice(r0, min(r0 + int(rng.integers(1, 40)), h))
+        cols = slice(c0, min(c0 + int(rng.integers(1, 40)), w))
+        reach = float(rng.uniform(0.05, 1.5))
+        local = GridMap((0.0, 0.0), RES, occupied, 0.2).clearance_in(rows, cols, reach)
+        exact = whole[rows, cols] <= reach
+        np.testing.assert_array_equal(local[exact], whole[rows, cols][exact])
+        assert (local[~exact] > reach).all()
+
+
+def test_stand_spots_and_room_to_turn_as_with_the_whole_clearance() -> None:
+    base = GridMap((0.0, 0.0), RES, office_like(9), 0.2)
+    assert base.blocked.any()
+    planner = RoutePlanner(RES)
+    need, search = planner.config.stand_clearance_m, planner.config.stand_search_m
+    rng = np.random.default_rng(9)
+    derived = 0
+    for _ in range(150):
+        x, y = rng.uniform(0.0, base.extent[2]), rng.uniform(0.0, base.extent[3])
+        r, c = base.world_to_cell(x, y)
+        extra = np.zeros(base.shape, dtype=bool)  # a laser mark near the spot
+        extra[max(r - 8, 0) : r - 4, max(c - 3, 0) : c + 3] = True
+        own = base.with_obstacles(extra)  # as a robot's map: derived from the last
+        grid = GridMap(base.origin, RES, base.occupied | extra, base.inflation_radius)
+        roomy = grid.free & (grid.clearance >= need)  # the whole map's answer
+        assert planner.roomy(own, x, y) == bool(grid.clearance[r, c] >= need)
+        best = nearest_cell(grid, x, y, search, roomy)
+        if roomy[r, c]:
+            expected = (x, y)
+        elif best is None:
+            best = nearest_cell(grid, x, y, search, grid.free, grid.clearance)
+            expected = (x, y) if best is None else grid.cell_to_world(*best)
+        else:
+            expected = grid.cell_to_world(*best)
+        assert planner.stand_spot(own, x, y) == expected
+        if (extra & ~base.occupied).any():  # derived: no transform of the whole map
+            assert "clearance" not in own.__dict__
+            derived += 1
+    assert derived > 100

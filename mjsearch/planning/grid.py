@@ -69,6 +69,28 @@ class GridMap:
         dist.setflags(write=False)
         return dist
 
+    def clearance_in(self, rows: slice, cols: slice, reach: float) -> np.ndarray:
+        """``clearance[rows, cols]`` (m), exact where it is at most ``reach`` (m), above
+        ``reach`` elsewhere: from a distance transform of the window widened by the
+        reach (every obstacle that near lies in it), not of the whole map (unless the
+        whole map's clearance is at hand already)."""
+        if "clearance" in self.__dict__:
+            return self.clearance[rows, cols]
+        h, w = self.shape
+        r0, r1, _ = rows.indices(h)
+        c0, c1, _ = cols.indices(w)
+        pad = int(np.ceil(reach / self.resolution)) + 1
+        top, bottom = max(r0 - pad, 0), min(r1 + pad, h)
+        left, right = max(c0 - pad, 0), min(c1 + pad, w)
+        # The map's border counts as an obstacle: where the crop reaches it, too.
+        edges = ((int(top == 0), int(bottom == h)), (int(left == 0), int(right == w)))
+        crop = np.pad(~self.occupied[top:bottom, left:right], edges, constant_values=False)
+        if crop.all():  # nothing within reach
+            return np.full((r1 - r0, c1 - c0), np.inf)
+        dist = ndimage.distance_transform_edt(crop) * self.resolution
+        dr, dc = r0 - top + edges[0][0], c0 - left + edges[1][0]
+        return dist[dr : dr + r1 - r0, dc : dc + c1 - c0]
+
     @functools.cached_property
     def blocked(self) -> np.ndarray:
         """Cells a robot centre may not occupy: within ``inflation_radius`` of an obstacle."""

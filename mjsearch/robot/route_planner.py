@@ -143,20 +143,31 @@ class RoutePlanner:
 
     def roomy(self, grid: GridMap, x: float, y: float) -> bool:
         """Whether (x, y) has room to turn in place (``stand_clearance_m``)."""
-        cell = grid.world_to_cell(x, y)
-        return grid.contains(*cell) and bool(grid.clearance[cell] >= self.config.stand_clearance_m)
+        r, c = grid.world_to_cell(x, y)
+        if not grid.contains(r, c):
+            return False
+        need = self.config.stand_clearance_m
+        return bool(grid.clearance_in(slice(r, r + 1), slice(c, c + 1), need)[0, 0] >= need)
 
     def stand_spot(self, grid: GridMap, x: float, y: float) -> tuple[float, float]:
         """(x, y) itself if there is room to turn there, else the nearest cell with
         room within ``stand_search_m`` (else the roomiest free one nearby)."""
         cfg = self.config
-        roomy = grid.free & (grid.clearance >= cfg.stand_clearance_m)
-        cell = grid.world_to_cell(x, y)
-        if grid.contains(*cell) and roomy[cell]:
+        need = cfg.stand_clearance_m
+        # Only the cells within stand_search_m count, and only whether each has
+        # ``need`` of clearance, or (none has) how much below it: a window's worth of
+        # clearance, exact up to ``need``.
+        r, c = grid.world_to_cell(x, y)
+        n = int(math.ceil(cfg.stand_search_m / grid.resolution))
+        win = np.s_[max(r - n, 0) : max(r + n + 1, 0), max(c - n, 0) : max(c + n + 1, 0)]
+        clearance = np.zeros(grid.shape)
+        clearance[win] = grid.clearance_in(win[0], win[1], need) if clearance[win].size else 0.0
+        roomy = grid.free & (clearance >= need)
+        if grid.contains(r, c) and roomy[r, c]:
             return (x, y)
         best = nearest_cell(grid, x, y, cfg.stand_search_m, roomy)
         if best is None:
-            best = nearest_cell(grid, x, y, cfg.stand_search_m, grid.free, grid.clearance)
+            best = nearest_cell(grid, x, y, cfg.stand_search_m, grid.free, clearance)
         return (x, y) if best is None else grid.cell_to_world(*best)
 
 

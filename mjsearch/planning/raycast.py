@@ -19,6 +19,9 @@ class RayGrid:
     """Rays against ``occupied`` (bool ``(rows, cols)``, cells of ``resolution`` m from
     world ``origin``); off the grid counts as ``outside``."""
 
+    CHUNK = 40
+    """Samples per ray cast at a time by :meth:`ranges`."""
+
     def __init__(
         self,
         occupied: np.ndarray,
@@ -65,17 +68,27 @@ class RayGrid:
 
     def ranges(self, start: np.ndarray, angles: np.ndarray, max_range: float) -> np.ndarray:
         """Distance (m) from ``start`` (xy) along each of ``angles`` (rad, world) to the
-        first occupied cell; ``inf`` where there is none within ``max_range``."""
+        first occupied cell; ``inf`` where there is none within ``max_range``.
+
+        The samples are taken ``CHUNK`` at a time, farther only for the rays that have
+        hit nothing yet (most rays indoors end within a metre or two)."""
         angles = np.asarray(angles, float)
         if angles.size == 0:
             return np.zeros(0)
         t = np.arange(self.step, max_range + self.step, self.step)
         dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-        pts = np.asarray(start, float)[None, None, :] + dirs[:, None, :] * t[None, :, None]
-        hit = self.occupied_at(pts)
-        first = np.argmax(hit, axis=1)
-        any_hit = hit[np.arange(len(angles)), first]
-        out = np.where(any_hit, t[first] - 0.5 * self.step, np.inf)
+        origin = np.asarray(start, float)[None, None, :]
+        out = np.full(len(angles), np.inf)
+        going = np.arange(len(angles))  # the rays that have not hit yet
+        for lo in range(0, len(t), self.CHUNK):
+            tt = t[lo : lo + self.CHUNK]
+            hit = self.occupied_at(origin + dirs[going][:, None, :] * tt[None, :, None])
+            first = np.argmax(hit, axis=1)
+            ended = hit[np.arange(len(going)), first]
+            out[going[ended]] = tt[first[ended]] - 0.5 * self.step
+            going = going[~ended]
+            if len(going) == 0:
+                break
         out[out > max_range] = np.inf
         return out
 

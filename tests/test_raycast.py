@@ -1,0 +1,51 @@
+"""Ray casting on a grid (the planar simulator's laser and line of sight)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mjsearch.planning.raycast import RayGrid
+
+
+def reference_ranges(grid: RayGrid, start, angles, max_range: float) -> np.ndarray:
+    """Every sample of every ray at once, in plain Python: the first occupied one."""
+    out = []
+    for a in angles:
+        k, found = 1, math.inf
+        while k * grid.step <= max_range + grid.step * (1 - 1e-9):
+            t = k * grid.step
+            x, y = start[0] + math.cos(a) * t, start[1] + math.sin(a) * t
+            if grid.occupied_xy(x, y):
+                found = t - 0.5 * grid.step
+                break
+            k += 1
+        out.append(found if found <= max_range else math.inf)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("chunk", [3, 40, 1000])
+def test_ranges_are_the_first_occupied_sample_whatever_the_chunk(monkeypatch, chunk) -> None:
+    rng = np.random.default_rng(0)
+    occupied = rng.random((80, 90)) < 0.02
+    occupied[:, :2] = occupied[:2, :] = True
+    grid = RayGrid(occupied, (-1.0, 0.5), 0.05)
+    monkeypatch.setattr(RayGrid, "CHUNK", chunk)
+    for _ in range(40):
+        start = np.array([rng.uniform(-0.5, 3.0), rng.uniform(1.0, 4.0)])
+        angles = rng.uniform(-math.pi, math.pi) + np.linspace(-0.4, 0.4, int(rng.integers(1, 30)))
+        got = grid.ranges(start, angles, 2.5)
+        want = reference_ranges(grid, start, angles, 2.5)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+        assert np.array_equal(np.isinf(got), np.isinf(want))
+
+
+def test_occupied_at_takes_one_point_or_many() -> None:
+    occupied = np.zeros((10, 10), dtype=bool)
+    occupied[3, 4] = True
+    grid = RayGrid(occupied, (0.0, 0.0), 0.1)
+    assert grid.occupied_at(np.array([0.45, 0.35])) and not grid.occupied_at(np.array([0.05, 0.05]))
+    pts = np.array([[[0.45, 0.35], [5.0, 5.0]], [[0.05, 0.05], [-1.0, 0.2]]])
+    np.testing.assert_array_equal(grid.occupied_at(pts), [[True, True], [False, True]])

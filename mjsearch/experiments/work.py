@@ -50,12 +50,14 @@ def execute(config_dict: dict, out_dir: str | None = None, world_xml: str | None
         "interrupted": bool, "wall_time_s": float}``; ``interrupted`` when the
         run was stopped by SIGINT or SIGTERM (it then counts as not run).
     """
-    # The last run's objects that reference one another (a team's navigators, its
-    # maps and distance fields: hundreds of MB in a large world) wait for the cyclic
-    # garbage collector, which counts objects, not bytes: free them before this run.
-    gc.collect()
-    start = time.perf_counter()
     config = RunConfig.from_dict(config_dict)
+    if config.sim != "graph":
+        # The last robot-level run's objects that reference one another (a team's
+        # navigators, maps and distance fields: hundreds of MB in a large world) wait
+        # for the cyclic garbage collector, which counts objects, not bytes: free them
+        # before this run (graph runs are too short and too small to need it).
+        gc.collect()
+    start = time.perf_counter()
     run_config = config
     if world_xml is not None:
         import dataclasses

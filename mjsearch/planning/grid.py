@@ -71,25 +71,18 @@ class GridMap:
 
     def clearance_in(self, rows: slice, cols: slice, reach: float) -> np.ndarray:
         """``clearance[rows, cols]`` (m), exact where it is at most ``reach`` (m), above
-        ``reach`` elsewhere: from a distance transform of the window widened by the
-        reach (every obstacle that near lies in it), not of the whole map (unless the
-        whole map's clearance is at hand already)."""
+        ``reach`` elsewhere: from a distance transform near the window
+        (``distance_near``), not of the whole map (unless the whole map's clearance is
+        at hand already)."""
         if "clearance" in self.__dict__:
             return self.clearance[rows, cols]
-        h, w = self.shape
-        r0, r1, _ = rows.indices(h)
-        c0, c1, _ = cols.indices(w)
         pad = int(np.ceil(reach / self.resolution)) + 1
-        top, bottom = max(r0 - pad, 0), min(r1 + pad, h)
-        left, right = max(c0 - pad, 0), min(c1 + pad, w)
-        # The map's border counts as an obstacle: where the crop reaches it, too.
-        edges = ((int(top == 0), int(bottom == h)), (int(left == 0), int(right == w)))
-        crop = np.pad(~self.occupied[top:bottom, left:right], edges, constant_values=False)
-        if crop.all():  # nothing within reach
+        dist = distance_near(~self.occupied, rows, cols, pad, border=True)
+        if dist is None:  # nothing within reach
+            r0, r1, _ = rows.indices(self.shape[0])
+            c0, c1, _ = cols.indices(self.shape[1])
             return np.full((r1 - r0, c1 - c0), np.inf)
-        dist = ndimage.distance_transform_edt(crop) * self.resolution
-        dr, dc = r0 - top + edges[0][0], c0 - left + edges[1][0]
-        return dist[dr : dr + r1 - r0, dc : dc + c1 - c0]
+        return dist * self.resolution
 
     @functools.cached_property
     def blocked(self) -> np.ndarray:
@@ -244,6 +237,31 @@ class GridMap:
         if not d[r, c] <= radius_m:
             return None
         return r0 + int(r), c0 + int(c)
+
+
+def distance_near(
+    free: np.ndarray, rows: slice, cols: slice, pad: int, border: bool
+) -> np.ndarray | None:
+    """Distance (cells) from each cell of ``free[rows, cols]`` to the nearest False cell
+    of ``free`` (with ``border``, the cells just off the array count as False too), from
+    a distance transform of the window widened by ``pad`` cells: exact where that cell
+    lies within ``pad`` cells (it is then inside the widened window), larger elsewhere.
+    None when the widened window holds no False cell."""
+    h, w = free.shape
+    r0, r1, _ = rows.indices(h)
+    c0, c1, _ = cols.indices(w)
+    top, bottom = max(r0 - pad, 0), min(r1 + pad, h)
+    left, right = max(c0 - pad, 0), min(c1 + pad, w)
+    edges = (
+        (int(border and top == 0), int(border and bottom == h)),
+        (int(border and left == 0), int(border and right == w)),
+    )
+    crop = np.pad(free[top:bottom, left:right], edges, constant_values=False)
+    if crop.all():
+        return None
+    dist = ndimage.distance_transform_edt(crop)
+    dr, dc = r0 - top + edges[0][0], c0 - left + edges[1][0]
+    return dist[dr : dr + r1 - r0, dc : dc + c1 - c0]
 
 
 def box_mask(

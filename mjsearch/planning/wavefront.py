@@ -821,9 +821,9 @@ class DistanceFieldCache:
     ``rows · cols · 8`` bytes: 4.8 MB for 1000 × 600), least recently used first out.
 
     Asked for a path's field (``start`` given, with ``clearance``), the cache may hold
-    a field cut short: Dijkstra stops at a cost ``limit``, first ``FIRST_REACH`` times
-    the least cost a path from ``start`` could have, then (if the start lies beyond
-    or near the cut) the whole map. A cut field is exact up to the cut, and a path from
+    a field cut short: Dijkstra stops at a cost ``limit`` of ``FIRST_REACH`` times the
+    octile distance from ``start`` times the dearest move cost per cell (plus a margin),
+    or covers the whole map if the start lies beyond or near that cut. A cut field is exact up to the cut, and a path from
     a start at least two moves inside it reads no cell beyond it (every cell a path
     from ``start`` steps on or checks is within one move of a cell cheaper than
     ``d(start)``), so ``extract_path`` gives the path the whole field gives.

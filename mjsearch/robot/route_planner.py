@@ -22,7 +22,7 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from mjsearch.planning.grid import GridMap
+from mjsearch.planning.grid import GridMap, distance_near
 from mjsearch.planning.wavefront import (
     DistanceFieldCache,
     PlanningError,
@@ -175,20 +175,17 @@ def deep_cells(
     free: np.ndarray, box: tuple[int, int, int, int], margin: float, res: float
 ) -> np.ndarray:
     """Per cell of ``free[r0:r1, c0:c1]`` (``box`` = r0, r1, c0, c1): is it farther than
-    ``margin`` (m) from every blocked cell of ``free`` (cells of ``res`` m)? Worked on
-    the box widened by the margin: a blocked cell nearer than that lies inside it, so
-    the answer is the one a distance transform of all of ``free`` gives."""
+    ``margin`` (m) from every blocked cell of ``free`` (cells of ``res`` m)? From a
+    transform near the box (``grid.distance_near``): a blocked cell nearer than the
+    margin lies inside it, so the answer is the one a transform of all of ``free`` gives."""
     r0, r1, c0, c1 = box
     pad = int(math.ceil(margin / res)) + 1
-    h, w = free.shape
-    top, left = max(r0 - pad, 0), max(c0 - pad, 0)
-    crop = free[top : min(r1 + pad, h), left : min(c1 + pad, w)]
-    if crop.all():
-        if free.all():  # no blocked cell at all: as the whole transform has it
-            return ndimage.distance_transform_edt(free)[r0:r1, c0:c1] * res > margin
-        return np.ones((r1 - r0, c1 - c0), dtype=bool)
-    deep = ndimage.distance_transform_edt(crop) * res > margin
-    return deep[r0 - top : r1 - top, c0 - left : c1 - left]
+    dist = distance_near(free, slice(r0, r1), slice(c0, c1), pad, border=False)
+    if dist is not None:
+        return dist * res > margin
+    if free.all():  # no blocked cell at all: as the whole transform has it
+        return ndimage.distance_transform_edt(free)[r0:r1, c0:c1] * res > margin
+    return np.ones((r1 - r0, c1 - c0), dtype=bool)
 
 
 def waypoints(grid: GridMap, cells: np.ndarray, start, goal) -> np.ndarray:

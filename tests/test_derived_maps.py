@@ -90,7 +90,7 @@ def test_an_index_adopts_only_a_map_that_holds_all_its_free_cells() -> None:
     free = GridMap((0.0, 0.0), RES, office_like(2), 0.2).free.copy()
     wf.start_session([free])
     base = wf._INDEXES.get(free)
-    base.full_graph()
+    base._full_graph()
     more = close_patches(free, np.random.default_rng(0), 1)
     r, c = np.argwhere(~free[1:-1, 1:-1])[0] + 1
     more[r, c] = True  # a cell the base lacks: the base cannot be its parent

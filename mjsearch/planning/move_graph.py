@@ -69,15 +69,12 @@ class MoveGraph:
         self.edge_at[ok] = np.arange(n_edges)
         self.lengths = np.broadcast_to(np.array([ln for _, ln in moves]), ok.shape)[ok]
         self.nodes, self.node_of = nodes, node_of
-        self.graph = self._csr(self.lengths)
-
-    def _csr(self, data: np.ndarray) -> csr_array:
-        n = self.nodes.size
-        return csr_array((data, self.indices, self.indptr), shape=(n, n))
+        self.graph = self.with_data(self.lengths)
 
     def with_data(self, data: np.ndarray) -> csr_array:
         """The graph with ``data`` (same order as :attr:`graph`'s) as its edge weights."""
-        return self._csr(data)
+        n = self.nodes.size
+        return csr_array((data, self.indices, self.indptr), shape=(n, n))
 
     # -- derivation ----------------------------------------------------------------
     def derive(self, grid, closed: np.ndarray) -> MoveGraph:
@@ -93,7 +90,7 @@ class MoveGraph:
             ok = grid.step_ok(self.nodes[near[has]], step)
             lengths[at[has]] = np.where(ok, ln, np.inf)
         new.lengths = lengths
-        new.graph = new._csr(lengths)
+        new.graph = new.with_data(lengths)
         return new
 
     def _nodes_near(self, cells: np.ndarray, pad: int) -> np.ndarray:

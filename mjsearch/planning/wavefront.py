@@ -555,13 +555,6 @@ class _GridIndex(_PaddedGrid):
                     return False
         return True
 
-    def full_graph(self) -> tuple[csr_array, np.ndarray, np.ndarray]:
-        """The whole 8-connected graph over free cells: (CSR of move lengths in cells,
-        ``inf`` on closed moves; flat padded index of each node; node of each flat
-        index or -1)."""
-        full = self._full_graph()
-        return full.graph, full.nodes, full.node_of
-
     def _full_graph(self) -> MoveGraph:
         with self._lock:
             if self._full is None:
@@ -823,10 +816,11 @@ class DistanceFieldCache:
     Asked for a path's field (``start`` given, with ``clearance``), the cache may hold
     a field cut short: Dijkstra stops at a cost ``limit`` of ``FIRST_REACH`` times the
     octile distance from ``start`` times the dearest move cost per cell (plus a margin),
-    or covers the whole map if the start lies beyond or near that cut. A cut field is exact up to the cut, and a path from
-    a start at least two moves inside it reads no cell beyond it (every cell a path
-    from ``start`` steps on or checks is within one move of a cell cheaper than
-    ``d(start)``), so ``extract_path`` gives the path the whole field gives.
+    or covers the whole map if the start lies beyond or near that cut. A cut field is
+    exact up to the cut, and a path from a start at least two moves inside it reads no
+    cell beyond it (every cell a path from ``start`` steps on or checks is within one
+    move of a cell cheaper than ``d(start)``), so ``extract_path`` gives the path the
+    whole field gives.
     """
 
     FIRST_REACH = 1.0

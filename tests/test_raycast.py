@@ -49,3 +49,36 @@ def test_occupied_at_takes_one_point_or_many() -> None:
     assert grid.occupied_at(np.array([0.45, 0.35])) and not grid.occupied_at(np.array([0.05, 0.05]))
     pts = np.array([[[0.45, 0.35], [5.0, 5.0]], [[0.05, 0.05], [-1.0, 0.2]]])
     np.testing.assert_array_equal(grid.occupied_at(pts), [[True, True], [False, True]])
+
+
+def reference_clear(grid: RayGrid, start, ends) -> np.ndarray:
+    """Every sample of every segment, in plain Python: is any short of the end occupied?"""
+    lengths = [math.dist(start, e) for e in ends]
+    n = max(math.ceil(max(lengths) / grid.step), 1)
+    out = []
+    for (x, y), length in zip(ends, lengths, strict=True):
+        fracs = [(i + 0.5) / n for i in range(n)]
+        out.append(
+            not any(
+                grid.occupied_xy(start[0] + (x - start[0]) * f, start[1] + (y - start[1]) * f)
+                for f in fracs
+                if f * length <= length - grid.step
+            )
+        )
+    return np.array(out)
+
+
+@pytest.mark.parametrize("stride", [1, 3, 8, 1000])
+def test_clear_is_every_sample_short_of_the_end_whatever_the_stride(monkeypatch, stride) -> None:
+    rng = np.random.default_rng(1)
+    occupied = rng.random((80, 90)) < 0.01
+    grid = RayGrid(occupied, (-1.0, 0.5), 0.05)
+    monkeypatch.setattr(RayGrid, "CLEAR_STRIDE", stride)
+    blocked = 0
+    for _ in range(40):
+        start = np.array([rng.uniform(-0.5, 3.0), rng.uniform(1.0, 4.0)])
+        ends = start + rng.uniform(-3.0, 3.0, size=(int(rng.integers(1, 12)), 2))
+        got = grid.clear(start, ends)
+        np.testing.assert_array_equal(got, reference_clear(grid, start, ends))
+        blocked += int((~got).sum())
+    assert 0 < blocked < 200  # both answers occur

@@ -103,15 +103,12 @@ class Sight:
         cam = self.camera
         centres = np.asarray(centres, float).reshape(-1, 2)
         g = len(centres)
-        radius = np.broadcast_to(np.asarray(radius, float), (g,))
-        z_top = np.broadcast_to(np.asarray(z_top, float), (g,))
+        radius, z_top = (_per_target(v, g) for v in (radius, z_top))
         cx, cy, heading = cam.optical_centre(*pose)
         width, heights, seen = np.zeros(g), np.zeros(g), np.zeros(g, bool)
         half_fov = math.atan(self._tan_half_w)
         f, open_px = cam.focal_px, cam.open_px
-        for i, ((tx, ty), r, top_m) in enumerate(
-            zip(centres.tolist(), radius.tolist(), z_top.tolist(), strict=True)
-        ):
+        for i, ((tx, ty), r, top_m) in enumerate(zip(centres.tolist(), radius, z_top, strict=True)):
             d = math.hypot(tx - cx, ty - cy)
             front = d - r
             if front <= 0.05:
@@ -149,3 +146,10 @@ class Sight:
             run = run + 1 if ok else 0
             best = max(best, run)
         return best / n
+
+
+def _per_target(value: np.ndarray | float, g: int) -> list[float]:
+    """A scalar or one value per target, as ``g`` floats."""
+    if np.ndim(value) == 0:
+        return [float(value)] * g
+    return np.asarray(value, float).reshape(g).tolist()

@@ -19,8 +19,10 @@ class RayGrid:
     """Rays against ``occupied`` (bool ``(rows, cols)``, cells of ``resolution`` m from
     world ``origin``); off the grid counts as ``outside``."""
 
-    CHUNK = 40
+    CHUNK = 80
     """Samples per ray cast at a time by :meth:`ranges`."""
+    CLEAR_STRIDE = 8
+    """:meth:`clear` tries every this-many-th sample of each segment before all of them."""
 
     def __init__(
         self,
@@ -102,6 +104,16 @@ class RayGrid:
         length = np.hypot(vec[:, 0], vec[:, 1])
         n = max(int(np.ceil(length.max() / self.step)), 1)
         frac = (np.arange(n) + 0.5) / n  # n samples per segment, spaced ≤ half a cell
-        pts = start[None, None, :] + vec[:, None, :] * frac[None, :, None]
-        inside = frac[None, :] * length[:, None] <= length[:, None] - self.step
-        return ~np.any(self.occupied_at(pts) & inside, axis=1)
+        blocked = np.zeros(len(ends), dtype=bool)
+        going = np.arange(len(ends))  # the segments not proven blocked yet
+        # Every CLEAR_STRIDE-th sample first: most sight lines cross a wall that those
+        # already meet; the rest take every sample.
+        for f in (frac[self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE], frac):
+            pts = start[None, None, :] + vec[going][:, None, :] * f[None, :, None]
+            inside = f[None, :] * length[going, None] <= length[going, None] - self.step
+            hit = np.any(self.occupied_at(pts) & inside, axis=1)
+            blocked[going[hit]] = True
+            going = going[~hit]
+            if len(going) == 0:
+                break
+        return ~blocked

@@ -11,8 +11,11 @@ path following without physics.
   true map at the laser's height (``planning/raycast.py``). Only beams towards a thing
   that is not on the prior map (an unknown obstacle, a target) within the marking
   range are cast: every other beam ends on a mapped obstacle, which the navigator never
-  marks, and nothing but marking reads the planar laser. The sonars are not simulated
-  (they feed only the avoidance filter, which is left out here).
+  marks. Nothing but marking reads the planar laser, and marking takes only the hits
+  that are not on the robot's map yet, so a scan hands the navigator those hits alone,
+  and a scan with none is not handed on at all (most scans, once a thing's near side
+  is marked). The sonars are not simulated (they feed only the avoidance filter, which
+  is left out here).
 - :class:`KinematicFollowing` gives the navigator the pure-pursuit follower without the
   avoidance filter and turn guard: the robots' plans keep them off walls, and robots
   give way by the team rules.
@@ -147,44 +150,55 @@ class PlanarLaser:
         self.config = config
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
+        self._step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
         self.laser: Scan | None = None
         self.sonar: Scan | None = None
         self._next = -math.inf
         self.beams_cast = 0
 
     def poll(self, t: float, pose: Pose) -> bool:
-        """Scan at the laser's rate; True when a new scan was taken."""
+        """Scan at the laser's rate; True when the scan taken has a hit that is not on
+        the robot's map (then it is :attr:`laser`)."""
         if t < self._next - 1e-9:
             return False
         period = 1.0 / self.config.rate_hz
         self._next = self._next + period if self._next + period > t + 1e-9 else t + period
-        self.laser = self.scan(t, pose)
-        return True
+        scan = self.scan(t, pose)
+        self.laser = scan if scan is not None else _no_beams(t, self.config.range_m)
+        return scan is not None
 
-    def scan(self, t: float, pose: Pose) -> Scan:
-        """The beams that point at an unknown thing within reach, cast now."""
+    def scan(self, t: float, pose: Pose) -> Scan | None:
+        """The beams that point at an unknown thing within reach, cast now, less those
+        whose hit is on the robot's map (marking passes them by); None if none is left."""
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
         beams = self._beams_towards_unknown(origin, pose.yaw)
         if len(beams) == 0:
-            return _no_beams(t, self.config.range_m)
+            return None
         bearings = pose.yaw + self.fan[beams]
         # Hits beyond the marking range mark nothing: the rays stop there.
         ranges = self.truth.ranges(origin, bearings, min(self.config.range_m, self.reach_m))
         self.beams_cast += len(beams)
         hit = np.isfinite(ranges)
-        ranges = np.where(hit, ranges, self.config.range_m)
+        if not hit.any():
+            return None
+        bearings, ranges = bearings[hit], ranges[hit]
         dirs = np.stack([np.cos(bearings), np.sin(bearings)], axis=1)
         points = origin + dirs * ranges[:, None]
-        points[~hit] = np.nan
+        if self.own_map is not None:
+            new = ~self.own_map.is_known(points)
+            if not new.any():
+                return None
+            bearings, ranges, points = bearings[new], ranges[new], points[new]
+        n = len(ranges)
         return Scan(
             time=float(t),
-            origins=np.broadcast_to(origin, (len(beams), 2)).copy(),
+            origins=np.broadcast_to(origin, (n, 2)).copy(),
             bearings=(bearings + math.pi) % (2.0 * math.pi) - math.pi,
             ranges=ranges,
-            hit=hit,
+            hit=np.ones(n, dtype=bool),
             points=points,
-            geoms=np.full(len(beams), -1),
+            geoms=np.full(n, -1),
             max_range=self.config.range_m,
         )
 
@@ -193,7 +207,9 @@ class PlanarLaser:
         near = [
             i
             for i, (x, y, r) in enumerate(self._things)
-            if math.hypot(x - ox, y - oy) < self.reach_m + r and not self._settled[i]
+            if math.hypot(x - ox, y - oy) < self.reach_m + r
+            and not self._settled[i]
+            and self._may_face(x - ox, y - oy, r, yaw)
         ]
         own_map = self.own_map
         if own_map is not None:
@@ -210,9 +226,19 @@ class PlanarLaser:
         centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
         ratio = np.minimum(radius / np.maximum(d, 1e-9), 1.0)
         half = np.where(d > radius, np.arcsin(ratio), math.pi)
-        step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
         off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
-        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + step, axis=0))
+        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + self._step, axis=0))
+
+    def _may_face(self, dx: float, dy: float, r: float, yaw: float) -> bool:
+        """Whether a beam may point at the thing of radius ``r`` at ``(dx, dy)`` from the
+        laser (the test of ``_beams_towards_unknown``, loosened by a rounding margin):
+        False when the fan's nearest edge is more than the thing's half-width away."""
+        d = math.hypot(dx, dy)
+        if d <= r:
+            return True
+        off = (math.atan2(dy, dx) - yaw + math.pi) % (2.0 * math.pi) - math.pi
+        half = math.asin(min(r / d, 1.0))
+        return abs(off) - 0.5 * self.config.fov_rad <= half + self._step + 1e-6
 
 
 def _no_beams(t: float, max_range: float) -> Scan:

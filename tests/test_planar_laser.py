@@ -1,0 +1,83 @@
+"""The planar laser hands the navigator only what marking takes: hits off its map."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjsearch.planning.grid import GridMap
+from mjsearch.planning.raycast import RayGrid
+from mjsearch.robot.follower import Pose
+from mjsearch.robot.nav_config import NavigatorConfig
+from mjsearch.robot.own_map import OwnMap
+from mjsearch.robot.sensors import LaserConfig
+from mjsearch.sim.planar_body import LASER_MOUNT_M, PlanarLaser
+from mjsearch.world.rasterize import rasterize
+
+RES = 0.05
+TARGET = (2.0, 1.5, 0.15)  # x, y, radius (m): on the true map, not on the prior
+
+
+def _room() -> tuple[OwnMap, RayGrid]:
+    """A 3 m square room walled on the prior; the truth adds the target's disc."""
+    walls = np.zeros((60, 60), dtype=bool)
+    walls[:2, :] = walls[-2:, :] = walls[:, :2] = walls[:, -2:] = True
+    prior = GridMap((0.0, 0.0), RES, walls, 0.25)
+    disc = rasterize([("disc", *TARGET)], walls.shape, (0.0, 0.0), RES)
+    return OwnMap(prior, NavigatorConfig()), RayGrid(walls | disc, (0.0, 0.0), RES)
+
+
+def _laser(own_map: OwnMap, truth: RayGrid) -> PlanarLaser:
+    a = np.linspace(0.0, 2.0 * math.pi, 16, endpoint=False)
+    outline = np.stack([TARGET[0] + TARGET[2] * np.cos(a), TARGET[1] + TARGET[2] * np.sin(a)], 1)
+    laser = PlanarLaser(truth, [TARGET], [outline], LaserConfig(), reach_m=5.0)
+    laser.own_map = own_map
+    return laser
+
+
+def _every_beam(truth: RayGrid, pose: Pose, laser: PlanarLaser):
+    """The whole fan cast from ``pose``: (points of the hits, their ranges)."""
+    origin = np.array(
+        [pose.x + LASER_MOUNT_M * math.cos(pose.yaw), pose.y + LASER_MOUNT_M * math.sin(pose.yaw)]
+    )
+    bearings = pose.yaw + laser.fan
+    ranges = truth.ranges(origin, bearings, 5.0)
+    hit = np.isfinite(ranges)
+    dirs = np.stack([np.cos(bearings[hit]), np.sin(bearings[hit])], axis=1)
+    return origin + dirs * ranges[hit][:, None], ranges[hit]
+
+
+def test_a_scan_holds_exactly_the_hits_off_the_map_then_none_once_marked() -> None:
+    own_map, truth = _room()
+    laser = _laser(own_map, truth)
+    pose = Pose(0.8, 1.45, 0.1)
+    points, ranges = _every_beam(truth, pose, laser)
+    off_map = ~own_map.is_known(points)
+    assert 0 < off_map.sum() < len(points)  # the target's near side; the walls are mapped
+
+    assert laser.poll(0.0, pose)
+    scan = laser.laser
+    assert scan.hit.all()
+    np.testing.assert_array_equal(scan.points, points[off_map])
+    np.testing.assert_array_equal(scan.ranges, ranges[off_map])
+
+    # What marking takes from this scan is what it takes from the whole fan.
+    new = own_map.mark_hits(scan.points, scan.ranges, np.zeros(len(scan.ranges), bool), [])
+    reference, _ = _room()
+    want = reference.mark_hits(points, ranges, reference.is_known(points), [])
+    np.testing.assert_array_equal(np.sort(new, axis=0), np.sort(want, axis=0))
+
+    # Now every hit from here is on the map: the next scan is not handed on.
+    cast = laser.beams_cast
+    assert not laser.poll(0.1, pose)
+    assert laser.laser.hit.size == 0 and laser.beams_cast > cast
+
+
+def test_no_beam_is_cast_at_a_thing_behind_the_laser() -> None:
+    own_map, truth = _room()
+    laser = _laser(own_map, truth)
+    assert not laser.poll(0.0, Pose(0.8, 1.45, math.pi))  # the target behind the fan
+    assert laser.beams_cast == 0
+    assert laser.poll(0.1, Pose(0.8, 1.45, 0.0))  # turned to face it
+    assert laser.beams_cast > 0

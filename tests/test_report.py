@@ -163,7 +163,7 @@ def test_statistics_match_an_independent_recomputation(fig52):
         cell = _cell(report, sim, world)
         groups = {g["label"]: g for g in cell["groups"]}
         for lab, by_seed in by_label.items():
-            x = np.array(list(by_seed.values()))
+            x = np.array([by_seed[s] for s in sorted(by_seed)])
             g = groups[lab]
             assert g["n"] == len(x)
             assert g["mean"] == pytest.approx(x.mean(), rel=1e-12)
@@ -179,6 +179,21 @@ def test_statistics_match_an_independent_recomputation(fig52):
             assert p["mean_diff"] == pytest.approx((x - y).mean(), rel=1e-12)
             assert p["p"] == pytest.approx(sps.wilcoxon(x, y).pvalue, rel=1e-12)
     assert checked == 6
+
+
+def test_the_order_runs_finished_in_changes_nothing(fig52, tmp_path):
+    """runs.csv holds runs as they finished: shuffled rows give the same statistics."""
+    lines = (fig52 / "runs.csv").read_text().splitlines(keepends=True)
+    order = np.random.default_rng(3).permutation(len(lines) - 1) + 1
+    shuffled = tmp_path / "graph"
+    shuffled.mkdir()
+    (shuffled / "runs.csv").write_text(lines[0] + "".join(lines[i] for i in order))
+    for name in ("experiment.toml", "batch.json"):
+        (shuffled / name).write_text((fig52 / name).read_text())
+    write_report([shuffled])
+    want = json.loads((fig52 / "report.json").read_text())["cells"]
+    got = json.loads((shuffled / "report.json").read_text())["cells"]
+    assert got == want
 
 
 def test_timed_out_and_errors(fig52):

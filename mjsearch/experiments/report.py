@@ -16,7 +16,8 @@ writing nothing; the figures are drawn from those numbers):
   ``error`` and ``interrupted``: excluded from every statistic and test, and
   counted.
 - Statistics (:mod:`.stats`): n, mean, variance and sd (ddof = 1), a percentile
-  bootstrap 95 % CI of the mean (seed 0, 10 000 resamples); for every pair of
+  bootstrap 95 % CI of the mean (seed 0, 10 000 resamples, over the runs in seed
+  order, so the order runs finished in does not move it); for every pair of
   labels in a cell a two-sided paired Wilcoxon signed-rank test over the seeds
   both have (same seed = same targets), with the mean of the differences.
 - The paper's claim DPE < PB < RS (Fig. 5.2, 5.3; labels ``RS``, ``PB``,
@@ -74,7 +75,7 @@ STATISTICS = {
         "error, interrupted: excluded from statistics and tests, counted"
     ),
     "variance": "ddof = 1 (sample variance); sd = its square root",
-    "ci": "percentile bootstrap of the mean",
+    "ci": "percentile bootstrap of the mean, over the group's runs in seed order",
     "bootstrap_seed": stats.BOOTSTRAP_SEED,
     "bootstrap_resamples": stats.BOOTSTRAP_RESAMPLES,
     "bootstrap_rng": "numpy.random.default_rng(seed), fresh for every interval",
@@ -210,7 +211,9 @@ def _cells(rows: list[dict]) -> list[Cell]:
     for cell in out:
         cell.name = _cell_name(cell, varying[cell.sim])  # unique: sim + what varies within it
         for group in cell.groups.values():
-            used = [_value(r) for r in group.rows]
+            # In seed order: the bootstrap's resamples pick by position, and runs.csv
+            # holds the runs in the order they finished.
+            used = [_value(r) for r in sorted(group.rows, key=lambda r: r["seed"])]
             group.summary = stats.describe([v for v in used if v is not None])
     return out
 

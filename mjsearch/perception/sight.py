@@ -88,8 +88,10 @@ class Sight:
     def __init__(self, sight_map: RayGrid, camera: CameraModel = CameraModel()) -> None:  # noqa: B008
         self.map = sight_map
         self.camera = camera
-        self._tan_half_w = 0.5 * camera.width / camera.focal_px
-        self._tan_half_h = 0.5 * camera.height / camera.focal_px
+        self._focal = camera.focal_px
+        self._tan_half_w = 0.5 * camera.width / self._focal
+        self._tan_half_h = 0.5 * camera.height / self._focal
+        self._half_fov = math.atan(self._tan_half_w)
 
     def blob_pixels(
         self,
@@ -106,8 +108,7 @@ class Sight:
         radius, z_top = (_per_target(v, g) for v in (radius, z_top))
         cx, cy, heading = cam.optical_centre(*pose)
         width, heights, seen = np.zeros(g), np.zeros(g), np.zeros(g, bool)
-        half_fov = math.atan(self._tan_half_w)
-        f, open_px = cam.focal_px, cam.open_px
+        half_fov, f, open_px = self._half_fov, self._focal, cam.open_px
         for i, ((tx, ty), r, top_m) in enumerate(zip(centres.tolist(), radius, z_top, strict=True)):
             d = math.hypot(tx - cx, ty - cy)
             front = d - r

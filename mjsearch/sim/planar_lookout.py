@@ -50,17 +50,16 @@ class PlanarLookout:
     def shoot(self, t: float, poses: dict[int, tuple[float, float, float]]) -> None:
         """Take the frames of the robots in ``poses`` (robot → x, y, yaw) at ``t`` (s)."""
         self._shot_time = t
-        unfound = np.array([tg.color not in self.found_colors for tg in self.targets])
+        idx = [i for i, tg in enumerate(self.targets) if tg.color not in self.found_colors]
+        if idx:
+            centres, radius, top = self.centres[idx], self.radius[idx], self.top[idx]
         self._shot = []
         for k, pose in poses.items():
             detections: list[Detection] = []
-            if unfound.any():
-                idx = np.flatnonzero(unfound)
-                w, h, seen = self.sights[k].blob_pixels(
-                    pose, self.centres[idx], self.radius[idx], self.top[idx]
-                )
+            if idx:
+                w, h, seen = self.sights[k].blob_pixels(pose, centres, radius, top)
                 for j in np.flatnonzero(seen):
-                    detections.append(self._detection(int(idx[j]), w[j] * h[j]))
+                    detections.append(self._detection(idx[j], w[j] * h[j]))
             self._shot.append((k, detections))
             self.frames_by_robot[k] += 1
         self.frames_taken += len(poses)

@@ -160,14 +160,15 @@ class RoutePlanner:
         r, c = grid.world_to_cell(x, y)
         n = int(math.ceil(cfg.stand_search_m / grid.resolution))
         win = np.s_[max(r - n, 0) : max(r + n + 1, 0), max(c - n, 0) : max(c + n + 1, 0)]
-        clearance = np.zeros(grid.shape)
-        clearance[win] = grid.clearance_in(win[0], win[1], need) if clearance[win].size else 0.0
-        roomy = grid.free & (clearance >= need)
-        if grid.contains(r, c) and roomy[r, c]:
+        free = grid.free[win]
+        clearance = grid.clearance_in(win[0], win[1], need) if free.size else np.zeros(free.shape)
+        roomy = free & (clearance >= need)
+        corner = (win[0].start, win[1].start)
+        if grid.contains(r, c) and roomy[r - corner[0], c - corner[1]]:
             return (x, y)
-        best = nearest_cell(grid, x, y, cfg.stand_search_m, roomy)
+        best = nearest_cell(grid, x, y, cfg.stand_search_m, roomy, corner=corner)
         if best is None:
-            best = nearest_cell(grid, x, y, cfg.stand_search_m, grid.free, clearance)
+            best = nearest_cell(grid, x, y, cfg.stand_search_m, free, clearance, corner=corner)
         return (x, y) if best is None else grid.cell_to_world(*best)
 
 
@@ -198,13 +199,18 @@ def waypoints(grid: GridMap, cells: np.ndarray, start, goal) -> np.ndarray:
     return points
 
 
-def nearest_cell(grid: GridMap, x: float, y: float, radius: float, ok: np.ndarray, score=None):
+def nearest_cell(
+    grid: GridMap, x: float, y: float, radius: float, ok: np.ndarray, score=None, corner=(0, 0)
+):
     """Nearest cell of ``ok`` within ``radius`` m of (x, y) (or, given ``score``, the
-    one with the highest score), as (row, col); None if there is none."""
+    one with the highest score), as (row, col) of ``grid``; None if there is none.
+    ``ok`` and ``score`` cover ``grid`` from its cell ``corner`` on (the whole grid, or
+    a window holding the cells within ``radius``)."""
     r, c = grid.world_to_cell(x, y)
     n = int(math.ceil(radius / grid.resolution))
     r0, c0 = max(r - n, 0), max(c - n, 0)
-    rows, cols = np.nonzero(ok[r0 : r + n + 1, c0 : c + n + 1])
+    a, b = corner
+    rows, cols = np.nonzero(ok[r0 - a : r + n + 1 - a, c0 - b : c + n + 1 - b])
     if rows.size == 0:
         return None
     rows, cols = rows + r0, cols + c0
@@ -213,5 +219,5 @@ def nearest_cell(grid: GridMap, x: float, y: float, radius: float, ok: np.ndarra
     if not inside.any():
         return None
     rows, cols, d = rows[inside], cols[inside], d[inside]
-    k = int(np.argmax(score[rows, cols]) if score is not None else np.argmin(d))
+    k = int(np.argmax(score[rows - a, cols - b]) if score is not None else np.argmin(d))
     return int(rows[k]), int(cols[k])

@@ -225,3 +225,57 @@ def test_stand_spots_and_room_to_turn_as_with_the_whole_clearance() -> None:
             assert "clearance" not in own.__dict__
             derived += 1
     assert derived > 100
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_small_map_plans_on_a_graph_of_all_its_cells_with_the_same_numbers(seed) -> None:
+    rng = np.random.default_rng(seed)
+    occ = office_like(seed, shape=(150, 170))  # below the cache size: planned on once
+    free = GridMap((0.0, 0.0), RES, occ, 0.2).free.copy()
+    assert free.size < wf._CACHE_MIN_CELLS
+    index = wf._GridIndex(free)
+    assert index.transient
+    weights = index.clearance_weights(CLEARANCE, RES)  # the free cells' move graph
+    for fg in goals_on(free, rng, 3):
+        goal = divmod(fg, index.Wp)
+        goal = (goal[0] - 1, goal[1] - 1)
+        for limit in (None, 2.0):
+            cells = math.inf if limit is None else limit / RES
+            expected = index.dijkstra_field(fg, weights, cells)[1:-1, 1:-1] * RES
+            np.testing.assert_array_equal(
+                wf._field(wf._GridIndex(free), goal, RES, CLEARANCE, limit), expected
+            )
+            assert np.isfinite(expected).sum() > 1
+    # A goal on the edge: the moves off the grid lead nowhere.
+    free = np.ones((40, 50), dtype=bool)
+    index = wf._GridIndex(free)
+    expected = index.dijkstra_field(index.Wp + 1, index.clearance_weights(CLEARANCE, RES))
+    np.testing.assert_array_equal(
+        wf._field(wf._GridIndex(free), (0, 0), RES, CLEARANCE), expected[1:-1, 1:-1] * RES
+    )
+
+
+def test_length_hints_cut_a_path_field_shorter_and_give_the_same_path() -> None:
+    rng = np.random.default_rng(6)
+    free = GridMap((0.0, 0.0), RES, office_like(6), 0.2).free.copy()
+    wf.start_session([free])
+    cells = np.argwhere(free)
+    shorter = 0
+    for _ in range(10):
+        goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+        lengths = wf.distance_field(free, goal, RES)  # path lengths, no clearance cost
+        if not math.isfinite(lengths[start]):
+            continue
+        whole = wf.distance_field(free, goal, RES, CLEARANCE)
+        plain = DistanceFieldCache(max_fields=4).get(free, goal, RES, CLEARANCE, start=start)
+        hinted = DistanceFieldCache(max_fields=4, length_hints={goal: lengths})
+        field = hinted.get(free, goal, RES, CLEARANCE, start=start)
+        np.testing.assert_array_equal(extract_path(field, start), extract_path(whole, start))
+        finite = np.isfinite(field)
+        np.testing.assert_array_equal(field[finite], whole[finite])
+        shorter += int(finite.sum() < np.isfinite(plain).sum())
+        # A hint far too short: the first cut misses the start, the whole field follows.
+        wrong = DistanceFieldCache(max_fields=4, length_hints={goal: lengths * 0.1})
+        field = wrong.get(free, goal, RES, CLEARANCE, start=start)
+        np.testing.assert_array_equal(extract_path(field, start), extract_path(whole, start))
+    assert shorter >= 3

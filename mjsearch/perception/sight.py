@@ -102,33 +102,49 @@ class Sight:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For a robot at ``pose`` (x, y, yaw) and targets at ``centres`` ``(G, 2)``: the
         visible blob's width and height (pixels) and whether the detector keeps it."""
-        cam = self.camera
         centres = np.asarray(centres, float).reshape(-1, 2)
         g = len(centres)
         radius, z_top = (_per_target(v, g) for v in (radius, z_top))
+        targets = [
+            (x, y, r, top) for (x, y), r, top in zip(centres.tolist(), radius, z_top, strict=True)
+        ]
+        blobs = self.blobs(pose, targets)
+        width = np.array([b[0] for b in blobs], float).reshape(g)
+        heights = np.array([b[1] for b in blobs], float).reshape(g)
+        seen = np.array([b[2] for b in blobs], bool).reshape(g)
+        return width, heights, seen
+
+    def blobs(
+        self, pose: tuple[float, float, float], targets: list[tuple[float, float, float, float]]
+    ) -> list[tuple[float, float, bool]]:
+        """:meth:`blob_pixels` for ``targets`` given as ``(x, y, radius, z_top)`` floats:
+        per target ``(width, height, seen)`` (plain floats, for a frame's few targets)."""
+        cam = self.camera
         cx, cy, heading = cam.optical_centre(*pose)
-        width, heights, seen = np.zeros(g), np.zeros(g), np.zeros(g, bool)
         half_fov, f, open_px = self._half_fov, self._focal, cam.open_px
-        for i, ((tx, ty), r, top_m) in enumerate(zip(centres.tolist(), radius, z_top, strict=True)):
+        out = []
+        for tx, ty, r, top_m in targets:
             d = math.hypot(tx - cx, ty - cy)
             front = d - r
             if front <= 0.05:
+                out.append((0.0, 0.0, False))
                 continue
             bearing = (math.atan2(ty - cy, tx - cx) - heading + math.pi) % (2 * math.pi) - math.pi
             half = math.asin(min(r / d, 1.0))
             lo, hi = max(bearing - half, -half_fov), min(bearing + half, half_fov)
             if hi <= lo:
+                out.append((0.0, 0.0, False))
                 continue
             full_w = f * (math.tan(hi) - math.tan(lo))
             top = min((top_m - cam.height_m) / front, self._tan_half_h)
             bottom = max(-cam.height_m / front, -self._tan_half_h)
-            heights[i] = f * max(top - bottom, 0.0)
-            if heights[i] < open_px or full_w < open_px:
-                width[i] = full_w
+            height = f * max(top - bottom, 0.0)
+            if height < open_px or full_w < open_px:
+                out.append((full_w, height, False))
                 continue
-            width[i] = full_w * self._visible_share(cx, cy, heading, lo, hi, front)
-            seen[i] = width[i] >= open_px and width[i] * heights[i] >= cam.min_pixels
-        return width, heights, seen
+            width = full_w * self._visible_share(cx, cy, heading, lo, hi, front)
+            out.append((width, height, width >= open_px and width * height >= cam.min_pixels))
+        return out
 
     def _visible_share(
         self, cx: float, cy: float, heading: float, lo: float, hi: float, reach: float

@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import copy
 import math
+import threading
+from collections import OrderedDict
 
 import numpy as np
 from scipy import ndimage
@@ -165,6 +167,65 @@ class ClearanceWeights:
 
     def __init__(self, costs: np.ndarray, metres: np.ndarray, penalty: np.ndarray) -> None:
         self.costs, self.metres, self.penalty = costs, metres, penalty
+
+
+def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:
+    """Move costs on ``grid`` under ``clearance`` as a graph with a node per padded cell
+    (``grid.N`` of them, flat padded index = node), for a small grid planned on once.
+
+    Blocked cells are nodes too, cut off by ``inf`` moves, so there is no node list to
+    build and the graph's layout depends on the grid's shape alone (kept for the last
+    few shapes). The costs are those of :meth:`MoveGraph.clearance_weights`, computed
+    the same way, so Dijkstra's fields on it are bit-identical (see the module doc).
+    """
+    n, wp = grid.N, grid.Wp
+    metres = ndimage.distance_transform_edt(grid.free2) * cell_size
+    # The penalty with a blank margin of one row and cell either side, so that every
+    # move's far end is a slice of it.
+    pad = wp + 1
+    penalty = np.zeros(n + 2 * pad)
+    penalty[pad : pad + n].reshape(grid.Hp, wp)[1:-1, 1:-1] = clearance.penalty_of(
+        metres[1:-1, 1:-1]
+    )
+    here = 1.0 + 0.5 * penalty[pad : pad + n]
+    costs = np.empty((8, n))
+    for k, (step, ln) in enumerate(grid.moves()):
+        s = abs(step)
+        ok = grid.allowed[s][s : s + n] if step > 0 else grid.allowed[s][:n]
+        factor = np.where(ok, ln, np.inf)  # a positive cost times inf: a closed move
+        np.add(here, 0.5 * penalty[pad + step : pad + step + n], out=costs[k])
+        costs[k] *= factor
+    indices, indptr = _cell_graph_layout(grid)
+    return csr_array((costs.T.ravel(), indices, indptr), shape=(n, n))
+
+
+_LAYOUTS: OrderedDict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = OrderedDict()
+_LAYOUTS_LOCK = threading.Lock()
+_MAX_LAYOUTS = 8
+
+
+def _cell_graph_layout(grid) -> tuple[np.ndarray, np.ndarray]:
+    """CSR ``indices`` and ``indptr`` of ``cell_cost_graph`` for ``grid``'s shape: eight
+    moves per cell in ``grid.moves()`` order, a move off the grid pointing at its own
+    cell (its cost is ``inf``)."""
+    key = (grid.Hp, grid.Wp)
+    with _LAYOUTS_LOCK:
+        layout = _LAYOUTS.get(key)
+        if layout is not None:
+            _LAYOUTS.move_to_end(key)
+            return layout
+    n = grid.N
+    cells = np.arange(n, dtype=np.int32)
+    targets = np.empty((n, 8), dtype=np.int32)
+    for k, (step, _) in enumerate(grid.moves()):
+        t = cells + step
+        targets[:, k] = np.where((t >= 0) & (t < n), t, cells)
+    layout = (targets.ravel(), np.arange(0, 8 * n + 1, 8, dtype=np.int32))
+    with _LAYOUTS_LOCK:
+        _LAYOUTS[key] = layout
+        while len(_LAYOUTS) > _MAX_LAYOUTS:
+            _LAYOUTS.popitem(last=False)
+    return layout
 
 
 def _window(cells: np.ndarray, hp: int, wp: int, pad: int) -> tuple[slice, slice]:

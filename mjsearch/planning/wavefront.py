@@ -62,7 +62,7 @@ from scipy import ndimage
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from mjsearch.planning.move_graph import ClearanceWeights, MoveGraph
+from mjsearch.planning.move_graph import ClearanceWeights, MoveGraph, cell_cost_graph
 
 __all__ = [
     "ClearanceCost",
@@ -476,6 +476,8 @@ class _GridIndex(_PaddedGrid):
 
     def __init__(self, free: np.ndarray) -> None:
         super().__init__(free)
+        # Too small for the per-map cache: built for one plan and dropped after it.
+        self.transient = free.size < _CACHE_MIN_CELLS
         self._ready = False  # the subgoal machinery, built on the first field()
         self._full: MoveGraph | None = None
         self._weights: dict[tuple, ClearanceWeights] = {}
@@ -797,12 +799,18 @@ def _field(
     clearance: ClearanceCost | None,
     limit: float | None = None,
 ) -> np.ndarray:
+    fg = (goal[0] + 1) * index.Wp + goal[1] + 1
+    cells = math.inf if limit is None else limit / cell_size
     if clearance is None:
         d2 = index.field(goal)
+    elif index.transient:
+        # A small map planned on once: a graph over all its cells costs less to build
+        # than a move graph of its free cells (and is kept nowhere).
+        graph = cell_cost_graph(index, clearance, cell_size)
+        d2 = dijkstra(graph, indices=fg, limit=cells).reshape(index.Hp, index.Wp)
     else:
         weights = index.clearance_weights(clearance, cell_size)
-        cells = math.inf if limit is None else limit / cell_size
-        d2 = index.dijkstra_field((goal[0] + 1) * index.Wp + goal[1] + 1, weights, cells)
+        d2 = index.dijkstra_field(fg, weights, cells)
     return d2[1:-1, 1:-1] * cell_size
 
 
@@ -821,16 +829,29 @@ class DistanceFieldCache:
     cell beyond it (every cell a path from ``start`` steps on or checks is within one
     move of a cell cheaper than ``d(start)``), so ``extract_path`` gives the path the
     whole field gives.
+
+    ``length_hints`` maps goal cells to fields of path lengths (m) on a map whose free
+    cells hold those of every map asked about (the prior map's fields to the region
+    entries): for such a goal the first cut is ``HINT_REACH`` times the start's hinted
+    length instead. A cut only decides how much of the field is computed, never the
+    path, so the hints change the cost of a plan, not its result.
     """
 
     FIRST_REACH = 1.0
     """A path field's first cut: this many times the octile distance from the start,
     times the dearest move cost per cell."""
+    HINT_REACH = 1.35
+    """With a length hint, the first cut: this many times the hinted path length. Path
+    costs (clearance cost included) on the robots' maps came to 1.03-1.41 times the
+    prior map's path lengths to the entries in 30 planar runs (office_06 to office_40)."""
 
-    def __init__(self, max_fields: int = 32) -> None:
+    def __init__(
+        self, max_fields: int = 32, length_hints: dict[Cell, np.ndarray] | None = None
+    ) -> None:
         if max_fields < 1:
             raise ValueError(f"max_fields must be >= 1, got {max_fields}")
         self.max_fields = max_fields
+        self.length_hints = dict(length_hints or {})
         self.hits = 0
         self.misses = 0
         self._fields: OrderedDict[tuple, tuple[np.ndarray, float]] = OrderedDict()
@@ -871,8 +892,7 @@ class DistanceFieldCache:
         index = _INDEXES.get(free, map_key)
         entry = None
         if cut:
-            octile = _octile(start, g) * cell_size
-            limit = self.FIRST_REACH * octile * (1.0 + clearance.weight) + 2.0 * margin
+            limit = self._first_cut(free.shape, g, start, cell_size, clearance) + 2.0 * margin
             entry = (_field(index, g, cell_size, clearance, limit), limit)
             if not _inside(entry, start, margin):
                 entry = None
@@ -885,6 +905,18 @@ class DistanceFieldCache:
             while len(self._fields) > self.max_fields:
                 self._fields.popitem(last=False)
         return entry[0]
+
+
+    def _first_cut(
+        self, shape, goal: Cell, start: Sequence[int], cell_size: float, clearance: ClearanceCost
+    ) -> float:
+        """Where a path field from ``start`` is first cut, m of cost (before the margin)."""
+        hint = self.length_hints.get(goal)
+        if hint is not None and hint.shape == shape:
+            length = float(hint[int(start[0]), int(start[1])])
+            if math.isfinite(length):
+                return self.HINT_REACH * length
+        return self.FIRST_REACH * _octile(start, goal) * cell_size * (1.0 + clearance.weight)
 
 
 def _octile(a: Sequence[int], b: Sequence[int]) -> float:

@@ -41,7 +41,7 @@ import mujoco
 import numpy as np
 
 from mjsearch.perception.camera import set_near_clip
-from mjsearch.planning.wavefront import DistanceFieldCache, start_session
+from mjsearch.planning.wavefront import start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind, RobotState
@@ -170,7 +170,7 @@ class Episode:
         # What earlier runs of this process planned must not steer this one: the state
         # of a fresh process (only the prior map prepared, no fields kept).
         start_session([self.search.grid.free])
-        fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
+        fields = self.search.path_fields(nav.SHARED_FIELDS.max_fields)
         self.navigators = [
             nav.Navigator(
                 self.model, self.data, robot_prefix(k), self.search.grid, nav_configs[k], fields

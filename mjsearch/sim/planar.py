@@ -34,7 +34,7 @@ import numpy as np
 
 from mjsearch.perception.sight import CameraModel, Sight
 from mjsearch.planning.raycast import RayGrid
-from mjsearch.planning.wavefront import DistanceFieldCache, start_session
+from mjsearch.planning.wavefront import start_session
 from mjsearch.robot import navigator as nav
 from mjsearch.robot.model import CAMERA_FOVY_DEG, CAMERA_HEIGHT_M, ROBOT_RADIUS_M
 from mjsearch.robot.own_map import OwnMap
@@ -132,7 +132,7 @@ class PlanarEpisode:
         nav_config = dataclasses.replace(nav.NavigatorConfig(), control_hz=CONTROL_HZ)
         nav_configs = navigator_configs(config, nav_config)  # a heterogeneous team's speeds
         start_session([search.grid.free])
-        fields = DistanceFieldCache(max_fields=nav.SHARED_FIELDS.max_fields)
+        fields = search.path_fields(nav.SHARED_FIELDS.max_fields)
         self.truth, self.sight_map = self._true_maps()
         unknown, outlines = self._unknown_things()
         self.bodies: list[PlanarBody] = []

@@ -151,7 +151,8 @@ class PlanarLaser:
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
         self._step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
-        self.laser: Scan | None = None
+        self._scan: Scan | None = None  # the last scan handed on, if the last poll did
+        self._scan_time: float | None = None  # when the last scan was taken
         self.sonar: Scan | None = None
         self._next = -math.inf
         self.beams_cast = 0
@@ -163,9 +164,17 @@ class PlanarLaser:
             return False
         period = 1.0 / self.config.rate_hz
         self._next = self._next + period if self._next + period > t + 1e-9 else t + period
-        scan = self.scan(t, pose)
-        self.laser = scan if scan is not None else _no_beams(t, self.config.range_m)
-        return scan is not None
+        self._scan, self._scan_time = self.scan(t, pose), t
+        return self._scan is not None
+
+    @property
+    def laser(self) -> Scan | None:
+        """The last scan taken: its hits off the robot's map (a scan of no beams when it
+        had none; built only when read, since the navigator reads only scans handed
+        on); None before the first."""
+        if self._scan is None and self._scan_time is not None:
+            return _no_beams(self._scan_time, self.config.range_m)
+        return self._scan
 
     def scan(self, t: float, pose: Pose) -> Scan | None:
         """The beams that point at an unknown thing within reach, cast now, less those

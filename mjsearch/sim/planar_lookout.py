@@ -39,6 +39,16 @@ class PlanarLookout:
         self.targets = list(targets)
         self.centres = np.array([t.xy for t in targets], float).reshape(-1, 2)
         self.radius, self.top, self.heights = radius, top, heights
+        # (x, y, radius, top) of each target as floats, for Sight.blobs.
+        self._shapes = [
+            (float(x), float(y), float(r), float(z))
+            for (x, y), r, z in zip(
+                self.centres,
+                np.broadcast_to(radius, len(targets)),
+                np.broadcast_to(top, len(targets)),
+                strict=True,
+            )
+        ]
         self.confirmers = [Confirmer() for _ in sights]
         self.found_colors: dict[str, tuple[int, float, tuple]] = {}
         self.false_finds: list[dict] = []
@@ -51,15 +61,15 @@ class PlanarLookout:
         """Take the frames of the robots in ``poses`` (robot → x, y, yaw) at ``t`` (s)."""
         self._shot_time = t
         idx = [i for i, tg in enumerate(self.targets) if tg.color not in self.found_colors]
-        if idx:
-            centres, radius, top = self.centres[idx], self.radius[idx], self.top[idx]
+        shapes = [self._shapes[i] for i in idx]
         self._shot = []
         for k, pose in poses.items():
             detections: list[Detection] = []
             if idx:
-                w, h, seen = self.sights[k].blob_pixels(pose, centres, radius, top)
-                for j in np.flatnonzero(seen):
-                    detections.append(self._detection(idx[j], w[j] * h[j]))
+                blobs = self.sights[k].blobs(pose, shapes)
+                for i, (w, h, seen) in zip(idx, blobs, strict=True):
+                    if seen:
+                        detections.append(self._detection(i, w * h))
             self._shot.append((k, detections))
             self.frames_by_robot[k] += 1
         self.frames_taken += len(poses)

@@ -13,6 +13,7 @@ import numpy as np
 
 from mjsearch.planning.grid import GridMap
 from mjsearch.planning.regions import RegionTables, ViewModel, build_tables, region_graph
+from mjsearch.planning.wavefront import DistanceFieldCache
 from mjsearch.robot.model import ROBOT_RADIUS_M
 from mjsearch.sim.graph import TimeModel
 from mjsearch.sim.targets import TARGET_CLEARANCE_M, Target, sample_targets
@@ -44,6 +45,16 @@ class SearchWorld:
     starts: tuple[int, ...] = (0,)
     """Spawn indices the tables were built from: the lowest-index team spawn of each
     component of the free space that the team stands in."""
+
+    def path_fields(self, max_fields: int) -> DistanceFieldCache:
+        """A run's cache of whole-map path fields (``max_fields`` kept), with the
+        prior map's fields to the region entries as its length hints (they set how
+        far a field to an entry is first computed; the paths are the same)."""
+        hints = {
+            self.grid.world_to_cell(*plan.entry): field
+            for plan, field in zip(self.tables.plans, self.tables.entry_fields, strict=True)
+        }
+        return DistanceFieldCache(max_fields=max_fields, length_hints=hints)
 
     def time_model(self, n_robots: int) -> TimeModel:
         """``TimeModel`` for the first ``n_robots`` spawns (the team ``prepare`` was

@@ -33,6 +33,8 @@ class RayGrid:
     ) -> None:
         # One padding cell of ``outside`` round the grid: off-grid samples index it.
         self._cells = np.pad(np.asarray(occupied, bool), 1, constant_values=outside)
+        self.cells = self._cells[1:-1, 1:-1]
+        """The grid's cells: a view, so that editing it edits the grid."""
         self._flat = self._cells.ravel()
         self.origin = (float(origin[0]), float(origin[1]))
         self.resolution = float(resolution)
@@ -50,10 +52,15 @@ class RayGrid:
         xy = np.asarray(xy, dtype=float)
         if xy.ndim == 1:
             return self.occupied_at(xy[None])[0]
+        return self.occupied_at_coords(xy[..., 0], xy[..., 1])
+
+    def occupied_at_coords(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`occupied_at` for points given as their ``x`` and ``y`` (m, two arrays
+        of one shape; faster: a trailing axis of two costs NumPy a loop per point)."""
         rows, cols = self._cells.shape
-        col = xy[..., 0] - self.origin[0]
+        col = x - self.origin[0]
         col /= self.resolution
-        row = xy[..., 1] - self.origin[1]
+        row = y - self.origin[1]
         row /= self.resolution
         # Cell + 1 (the padding), clamped onto the padding: row · cols + col, flat.
         c = np.floor(col, out=col).astype(np.intp)
@@ -78,19 +85,20 @@ class RayGrid:
         if angles.size == 0:
             return np.zeros(0)
         t = np.arange(self.step, max_range + self.step, self.step)
-        dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-        origin = np.asarray(start, float)[None, None, :]
+        cos, sin = np.cos(angles)[:, None], np.sin(angles)[:, None]
+        x0, y0 = (float(v) for v in np.asarray(start, float).reshape(2))
         out = np.full(len(angles), np.inf)
         going = np.arange(len(angles))  # the rays that have not hit yet
         for lo in range(0, len(t), self.CHUNK):
-            tt = t[lo : lo + self.CHUNK]
-            hit = self.occupied_at(origin + dirs[going][:, None, :] * tt[None, :, None])
+            tt = t[None, lo : lo + self.CHUNK]
+            hit = self.occupied_at_coords(x0 + cos * tt, y0 + sin * tt)
             first = np.argmax(hit, axis=1)
             ended = hit[np.arange(len(going)), first]
-            out[going[ended]] = tt[first[ended]] - 0.5 * self.step
+            out[going[ended]] = tt[0, first[ended]] - 0.5 * self.step
             going = going[~ended]
             if len(going) == 0:
                 break
+            cos, sin = cos[~ended], sin[~ended]
         out[out > max_range] = np.inf
         return out
 
@@ -108,10 +116,12 @@ class RayGrid:
         going = np.arange(len(ends))  # the segments not proven blocked yet
         # Every CLEAR_STRIDE-th sample first: most sight lines cross a wall that those
         # already meet; the rest take every sample.
+        x0, y0 = (float(v) for v in np.asarray(start, float).reshape(2))
         for f in (frac[self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE], frac):
-            pts = start[None, None, :] + vec[going][:, None, :] * f[None, :, None]
-            inside = f[None, :] * length[going, None] <= length[going, None] - self.step
-            hit = np.any(self.occupied_at(pts) & inside, axis=1)
+            f = f[None, :]
+            x, y = x0 + vec[going, 0, None] * f, y0 + vec[going, 1, None] * f
+            inside = f * length[going, None] <= length[going, None] - self.step
+            hit = np.any(self.occupied_at_coords(x, y) & inside, axis=1)
             blocked[going[hit]] = True
             going = going[~hit]
             if len(going) == 0:

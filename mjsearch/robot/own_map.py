@@ -20,6 +20,7 @@ import numpy as np
 from scipy import ndimage
 
 from mjsearch.planning.grid import GridMap
+from mjsearch.planning.raycast import RayGrid
 from mjsearch.robot.nav_config import DEFAULT_CONFIG, NavigatorConfig
 from mjsearch.robot.polyline import densify
 
@@ -36,7 +37,10 @@ class OwnMap:
         """Counts the changes of :attr:`marks` (by :meth:`mark_hits` or from outside)."""
         self._grid = prior
         self._stale = False
-        self._known = prior.clearance <= config.known_tolerance_m
+        # Known cells, looked up as a ray grid's (off the grid: known); edited in place.
+        known = prior.clearance <= config.known_tolerance_m
+        self._known_grid = RayGrid(known, prior.origin, prior.resolution, outside=True)
+        self._known = self._known_grid.cells
         r = max(int(round(config.mark_radius_m / prior.resolution)), 0)
         self._mark_struct = np.ones((2 * r + 1, 2 * r + 1), dtype=bool)
 
@@ -60,7 +64,11 @@ class OwnMap:
     def is_known(self, pts: np.ndarray) -> np.ndarray:
         """Per world point: is it on the map (near a mapped or marked obstacle, or off
         the grid)?"""
-        return self.prior.lookup(self._known, pts[:, 0], pts[:, 1], outside=True)
+        return self._known_grid.occupied_at_coords(pts[:, 0], pts[:, 1])
+
+    def is_known_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`is_known` for points given as their ``x`` and ``y`` (m, two arrays)."""
+        return self._known_grid.occupied_at_coords(x, y)
 
     def mark_hits(
         self, pts: np.ndarray, ranges: np.ndarray, known: np.ndarray, peers: Sequence[np.ndarray]

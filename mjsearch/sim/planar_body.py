@@ -192,13 +192,14 @@ class PlanarLaser:
         if not hit.any():
             return None
         bearings, ranges = bearings[hit], ranges[hit]
-        dirs = np.stack([np.cos(bearings), np.sin(bearings)], axis=1)
-        points = origin + dirs * ranges[:, None]
+        x = origin[0] + np.cos(bearings) * ranges
+        y = origin[1] + np.sin(bearings) * ranges
         if self.own_map is not None:
-            new = ~self.own_map.is_known(points)
+            new = ~self.own_map.is_known_at(x, y)
             if not new.any():
                 return None
-            bearings, ranges, points = bearings[new], ranges[new], points[new]
+            bearings, ranges, x, y = bearings[new], ranges[new], x[new], y[new]
+        points = np.stack([x, y], axis=1)
         n = len(ranges)
         return Scan(
             time=float(t),

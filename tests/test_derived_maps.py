@@ -66,10 +66,12 @@ def test_a_derived_move_graph_gives_the_fields_of_a_fresh_one(seed) -> None:
     base.clearance_weights(CLEARANCE, RES)
     current = free
     derived_any = False
+    earlier = []  # (map, index) of the chain so far
     for step in range(4):  # a chain: each map derived from the one before
         current = close_patches(current, rng, 1 if step % 2 else 3)
         derived = wf._INDEXES.get(current)
         derived_any |= derived._base_full is not None
+        earlier.append((current, derived))
         fresh = wf._GridIndex(current)
         weights = derived.clearance_weights(CLEARANCE, RES)
         fresh_weights = fresh.clearance_weights(CLEARANCE, RES)
@@ -84,6 +86,39 @@ def test_a_derived_move_graph_gives_the_fields_of_a_fresh_one(seed) -> None:
                 fresh.dijkstra_field(fg, fresh_weights, 80.0),
             )
     assert derived_any
+    # The pinned prior kept its graph; each later map handed its arrays to the next and
+    # builds them again, the same, when planned on once more.
+    assert base._full is not None and not base._full.spent
+    assert all(index._full is None for _, index in earlier[:-1])
+    for older, index in earlier[:-1]:
+        fresh = wf._GridIndex(older)
+        for fg in goals_on(older, rng, 1):
+            np.testing.assert_array_equal(
+                index.dijkstra_field(fg, index.clearance_weights(CLEARANCE, RES)),
+                fresh.dijkstra_field(fg, fresh.clearance_weights(CLEARANCE, RES)),
+            )
+
+
+def test_a_base_taken_over_by_one_map_is_not_derived_from_again() -> None:
+    rng = np.random.default_rng(3)
+    free = GridMap((0.0, 0.0), RES, office_like(3), 0.2).free.copy()
+    wf.start_session([free])
+    first = close_patches(free, rng, 2)
+    base = wf._INDEXES.get(first)  # not pinned: it may hand its arrays over
+    base.clearance_weights(CLEARANCE, RES)
+    a, b = close_patches(first, rng, 1), close_patches(first, rng, 1)
+    index_a, index_b = wf._INDEXES.get(a), wf._INDEXES.get(b)  # both adopt the base
+    assert index_a._base_full is index_b._base_full is not None
+    index_a.clearance_weights(CLEARANCE, RES)  # a takes the base's arrays over
+    assert index_a._took_over and index_b._base_full.spent
+    weights = index_b.clearance_weights(CLEARANCE, RES)  # b builds its own
+    assert not index_b._took_over
+    fresh = wf._GridIndex(b)
+    for fg in goals_on(b, rng, 2):
+        np.testing.assert_array_equal(
+            index_b.dijkstra_field(fg, weights),
+            fresh.dijkstra_field(fg, fresh.clearance_weights(CLEARANCE, RES)),
+        )
 
 
 def test_an_index_adopts_only_a_map_that_holds_all_its_free_cells() -> None:

@@ -46,6 +46,9 @@ class MoveGraph:
             the built grid, or -1 where that grid did not allow the move.
     """
 
+    spent = False
+    """True once a graph derived from this one took over its arrays (then it is unusable)."""
+
     def __init__(self, grid) -> None:
         # Only the grid's shape is kept: the grid (an index) owns its graph, and a
         # reference back would make a cycle that only the garbage collector frees.
@@ -79,13 +82,17 @@ class MoveGraph:
         return csr_array((data, self.indices, self.indptr), shape=(n, n))
 
     # -- derivation ----------------------------------------------------------------
-    def derive(self, grid, closed: np.ndarray) -> MoveGraph:
+    def derive(self, grid, closed: np.ndarray, take_over: bool = False) -> MoveGraph:
         """The graph of ``grid``, whose free cells are this graph's grid's less the
         flat padded indices ``closed``: the same nodes and edges, lengths updated
-        within one cell of ``closed``."""
+        within one cell of ``closed``. ``take_over``: update this graph's lengths in
+        place (no copy of the whole graph) and leave this graph :attr:`spent`."""
         new = copy.copy(self)
         near = self._nodes_near(closed, 1)
-        lengths = self.lengths.copy()
+        lengths = self.lengths if take_over else self.lengths.copy()
+        if take_over:
+            self.spent = True
+            self.lengths = self.graph = None
         for k, (step, ln) in enumerate(grid.moves()):
             at = self.edge_at[near, k]
             has = at >= 0
@@ -121,28 +128,38 @@ class MoveGraph:
         return ClearanceWeights(costs, metres, penalty)
 
     def derive_weights(
-        self, grid, base: ClearanceWeights, closed: np.ndarray, clearance, cell_size: float
+        self,
+        grid,
+        base: ClearanceWeights,
+        closed: np.ndarray,
+        clearance,
+        cell_size: float,
+        take_over: bool = False,
     ) -> ClearanceWeights:
         """The move costs on ``grid`` (this derived graph's) under ``clearance``, from
         ``base``, those of the grid it was derived from, whose free cells were these
-        plus the flat padded indices ``closed``."""
+        plus the flat padded indices ``closed``. ``take_over``: update ``base``'s
+        arrays in place and leave it spent."""
         reach = math.ceil(clearance.radius / cell_size)
         # Penalties change within ``reach`` cells of a closed cell; move costs within
         # one more; the clearances they read, one more again.
         window = _window(closed, grid.Hp, grid.Wp, reach + 3)
-        metres = base.metres.copy()
+        if take_over:
+            metres, penalty, costs = base.metres, base.penalty, base.costs
+            base.spent = True
+            base.metres = base.penalty = base.costs = None
+        else:
+            metres, penalty, costs = base.metres.copy(), base.penalty.copy(), base.costs.copy()
         local = np.ones(metres[window].shape, dtype=bool)
         rows, cols = np.divmod(closed, grid.Wp)
         local[rows - window[0].start, cols - window[1].start] = False
         np.minimum(
             metres[window], ndimage.distance_transform_edt(local) * cell_size, out=metres[window]
         )
-        penalty = base.penalty.copy()
         p2 = penalty[: grid.N].reshape(grid.Hp, grid.Wp)
         p2[window] = clearance.penalty_of(metres[window])
         p2[0, :] = p2[-1, :] = 0.0
         p2[:, 0] = p2[:, -1] = 0.0
-        costs = base.costs.copy()
         near = self._nodes_near(closed, reach + 2)
         here = 1.0 + 0.5 * penalty[self.nodes[near]]
         for k, (step, ln) in enumerate(grid.moves()):
@@ -163,10 +180,11 @@ class ClearanceWeights:
         penalty: flat padded penalty of each cell (extra m per m; 0 on the border).
     """
 
-    __slots__ = ("costs", "metres", "penalty")
+    __slots__ = ("costs", "metres", "penalty", "spent")
 
     def __init__(self, costs: np.ndarray, metres: np.ndarray, penalty: np.ndarray) -> None:
         self.costs, self.metres, self.penalty = costs, metres, penalty
+        self.spent = False  # True once derived weights took over the arrays
 
 
 def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:

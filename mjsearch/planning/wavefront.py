@@ -471,7 +471,9 @@ class _GridIndex(_PaddedGrid):
     An index may *adopt* a base: the index of a map whose free cells are these plus a
     few more (the robot's map before its laser's last marks). Then its move graph and
     clearance weights are derived from the base's (``move_graph``: the same values,
-    updated near the closed cells only), if the base had built them.
+    updated near the closed cells only), if the base had built them. A base that is
+    not ``pinned`` (a prior map, kept for every run) hands its arrays over: they are
+    updated in place, and the base builds its own again if it is ever planned on.
     """
 
     def __init__(self, free: np.ndarray) -> None:
@@ -485,7 +487,10 @@ class _GridIndex(_PaddedGrid):
         # From an adopted base, until used: its graph and weights, the cells it had free.
         self._base_full: MoveGraph | None = None
         self._base_weights: dict[tuple, ClearanceWeights] = {}
+        self._base: weakref.ref | None = None  # the adopted index, while it lives
+        self._took_over = False  # the base's move graph was taken over
         self._closed = np.zeros(0, dtype=np.int64)
+        self.pinned = False  # a session's prepared map: never hands its arrays over
 
     def adopt(self, candidates: Sequence[_GridIndex]) -> None:
         """Take as base the candidate with a built move graph whose free cells hold
@@ -501,6 +506,7 @@ class _GridIndex(_PaddedGrid):
                 best, fewest = base, more
         if best is not None:
             self._base_full, self._base_weights = best._full, best._weights
+            self._base = weakref.ref(best)
             self._closed = np.flatnonzero(best.fp > self.fp)
 
     def prepare(self) -> None:
@@ -560,12 +566,19 @@ class _GridIndex(_PaddedGrid):
     def _full_graph(self) -> MoveGraph:
         with self._lock:
             if self._full is None:
-                if self._base_full is not None:
-                    self._full = self._base_full.derive(self, self._closed)
+                base_full = self._base_full
+                if base_full is not None and not base_full.spent:
+                    base = self._base() if self._base is not None else None
+                    take = base is not None and not base.pinned and base._full is base_full
+                    self._full = base_full.derive(self, self._closed, take_over=take)
+                    if take:  # the base's graph and weights are this index's now
+                        with base._lock:
+                            base._full, base._weights = None, {}
+                        self._took_over = True
                 else:
                     self._full = MoveGraph(self)
                     self._base_weights = {}  # weights on another graph's edges
-                self._base_full = None
+                self._base_full, self._base = None, None
             return self._full
 
     def dijkstra_field(
@@ -589,8 +602,10 @@ class _GridIndex(_PaddedGrid):
                 return self._weights[key].costs
         full = self._full_graph()
         base = self._base_weights.get(key)
-        if base is not None:
-            weights = full.derive_weights(self, base, self._closed, clearance, cell_size)
+        if base is not None and not base.spent:
+            weights = full.derive_weights(
+                self, base, self._closed, clearance, cell_size, take_over=self._took_over
+            )
         else:
             weights = full.clearance_weights(self, clearance, cell_size)
         with self._lock:
@@ -686,6 +701,7 @@ class _IndexCache:
             with self._lock:
                 index = self._items.get(key) or self._pinned.get(key)
             items[key] = index if index is not None else _GridIndex(free)
+            items[key].pinned = True
         with self._lock:
             self._items = items
             self._pinned = OrderedDict(list(items.items())[-_PINNED_MAPS:])

@@ -108,22 +108,24 @@ class RayGrid:
         ends = np.asarray(ends, float).reshape(-1, 2)
         if len(ends) == 0:
             return np.zeros(0, bool)
-        vec = ends - np.asarray(start, float)
-        length = np.hypot(vec[:, 0], vec[:, 1])
+        x0, y0 = (float(v) for v in np.asarray(start, float).reshape(2))
+        vx, vy = ends[:, 0, None] - x0, ends[:, 1, None] - y0
+        length = np.hypot(vx, vy)
         n = max(int(np.ceil(length.max() / self.step)), 1)
         frac = (np.arange(n) + 0.5) / n  # n samples per segment, spaced ≤ half a cell
-        blocked = np.zeros(len(ends), dtype=bool)
-        going = np.arange(len(ends))  # the segments not proven blocked yet
+        end = length - self.step  # samples past this are in the end's own cell
         # Every CLEAR_STRIDE-th sample first: most sight lines cross a wall that those
-        # already meet; the rest take every sample.
-        x0, y0 = (float(v) for v in np.asarray(start, float).reshape(2))
-        for f in (frac[self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE], frac):
-            f = f[None, :]
-            x, y = x0 + vec[going, 0, None] * f, y0 + vec[going, 1, None] * f
-            inside = f * length[going, None] <= length[going, None] - self.step
-            hit = np.any(self.occupied_at_coords(x, y) & inside, axis=1)
-            blocked[going[hit]] = True
-            going = going[~hit]
-            if len(going) == 0:
-                break
+        # already meet; only the rest take every sample.
+        f = frac[None, self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE]
+        hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
+        hit &= f * length <= end
+        blocked = hit.any(axis=1)
+        if blocked.all():
+            return ~blocked
+        going = np.flatnonzero(~blocked)
+        f = frac[None, :]
+        vx, vy, length = vx[going], vy[going], length[going]
+        hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
+        hit &= f * length <= end[going]
+        blocked[going] = hit.any(axis=1)
         return ~blocked

@@ -151,6 +151,9 @@ class PlanarLaser:
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
         self._step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
+        # A thing's cells on the true map reach up to a cell's diagonal past its radius
+        # (every cell its outline overlaps is occupied).
+        self._slop = math.sqrt(2.0) * truth.resolution
         self._scan: Scan | None = None  # the last scan handed on, if the last poll did
         self._scan_time: float | None = None  # when the last scan was taken
         self.sonar: Scan | None = None
@@ -181,12 +184,16 @@ class PlanarLaser:
         whose hit is on the robot's map (marking passes them by); None if none is left."""
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
-        beams = self._beams_towards_unknown(origin, pose.yaw)
+        beams, extent = self._beams_towards_unknown(origin, pose.yaw)
         if len(beams) == 0:
             return None
         bearings = pose.yaw + self.fan[beams]
-        # Hits beyond the marking range mark nothing: the rays stop there.
-        ranges = self.truth.ranges(origin, bearings, min(self.config.range_m, self.reach_m))
+        # Hits beyond the marking range mark nothing: the rays stop there, or sooner,
+        # where the farthest thing in reach ends. A hit beyond that is on a mapped
+        # obstacle (every cell next to one is known: ``known_tolerance_m`` ≥ a cell's
+        # diagonal), which marking passes by.
+        reach = min(self.config.range_m, self.reach_m, extent + 0.25 * self.truth.resolution)
+        ranges = self.truth.ranges(origin, bearings, reach)
         self.beams_cast += len(beams)
         hit = np.isfinite(ranges)
         if not hit.any():
@@ -212,15 +219,18 @@ class PlanarLaser:
             max_range=self.config.range_m,
         )
 
-    def _beams_towards_unknown(self, origin: np.ndarray, yaw: float) -> np.ndarray:
+    def _beams_towards_unknown(self, origin: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
+        """The fan's beams that may meet an unknown thing in reach, not yet all on the
+        map, and how far from ``origin`` the cells of the farthest thing in reach end
+        (m)."""
         ox, oy = float(origin[0]), float(origin[1])
-        near = [
-            i
-            for i, (x, y, r) in enumerate(self._things)
-            if math.hypot(x - ox, y - oy) < self.reach_m + r
-            and not self._settled[i]
-            and self._may_face(x - ox, y - oy, r, yaw)
-        ]
+        near, extent = [], 0.0
+        for i, (x, y, r) in enumerate(self._things):
+            d = math.hypot(x - ox, y - oy)
+            if d < self.reach_m + r:
+                extent = max(extent, d + r + self._slop)
+                if not self._settled[i] and self._may_face(x - ox, y - oy, r, yaw):
+                    near.append(i)
         own_map = self.own_map
         if own_map is not None:
             for i in near:
@@ -229,7 +239,7 @@ class PlanarLaser:
                     self._checked[i] = own_map.version
             near = [i for i in near if not self._settled[i]]
         if not near:
-            return np.zeros(0, dtype=int)
+            return np.zeros(0, dtype=int), extent
         rel = self.unknown[near, :2] - origin
         d = np.hypot(rel[:, 0], rel[:, 1])
         radius = self.unknown[near, 2]
@@ -237,7 +247,7 @@ class PlanarLaser:
         ratio = np.minimum(radius / np.maximum(d, 1e-9), 1.0)
         half = np.where(d > radius, np.arcsin(ratio), math.pi)
         off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
-        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + self._step, axis=0))
+        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + self._step, axis=0)), extent
 
     def _may_face(self, dx: float, dy: float, r: float, yaw: float) -> bool:
         """Whether a beam may point at the thing of radius ``r`` at ``(dx, dy)`` from the

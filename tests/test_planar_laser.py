@@ -81,3 +81,27 @@ def test_no_beam_is_cast_at_a_thing_behind_the_laser() -> None:
     assert laser.beams_cast == 0
     assert laser.poll(0.1, Pose(0.8, 1.45, 0.0))  # turned to face it
     assert laser.beams_cast > 0
+
+
+def test_rays_stop_past_the_farthest_thing_and_the_scan_is_the_whole_fans() -> None:
+    """From anywhere in the room, the scan holds the whole fan's hits off the map, also
+    those that graze the target's cells beyond its radius."""
+    rng = np.random.default_rng(2)
+    reaches = []
+    for _ in range(40):
+        own_map, truth = _room()
+        laser = _laser(own_map, truth)
+        pose = Pose(*rng.uniform(0.35, 2.65, 2), rng.uniform(-math.pi, math.pi))
+        if math.hypot(pose.x - TARGET[0], pose.y - TARGET[1]) < 0.45:
+            continue  # the body would stand on the target
+        points, ranges = _every_beam(truth, pose, laser)
+        off_map = ~own_map.is_known(points)
+        cast = truth.ranges
+        truth.ranges = lambda o, b, m, cast=cast: reaches.append(m) or cast(o, b, m)
+        handed = laser.poll(0.0, pose)
+        assert handed == bool(off_map.any())
+        if handed:
+            np.testing.assert_array_equal(laser.laser.points, points[off_map])
+            np.testing.assert_array_equal(laser.laser.ranges, ranges[off_map])
+    # The room's walls lie up to 4 m off, the target within 3 m: rays stop short of 5 m.
+    assert reaches and max(reaches) < 3.5

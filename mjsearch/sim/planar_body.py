@@ -40,6 +40,8 @@ from mjsearch.robot.sensors import LaserConfig, Scan
 
 BODY_RADIUS_M = CHASSIS_HALF_WIDTH_M + WHEEL_WIDTH_M + 0.01
 """The body's disc for touches: half its width over the wheels (about 0.19 m)."""
+_ANGLE_EPS = 1e-9
+"""Rounding margin on a beam's angle to a thing, rad."""
 LASER_MOUNT_M = 0.1925
 """The laser ahead of the rotation centre (``models/p3dx/p3dx.xml``)."""
 
@@ -242,23 +244,24 @@ class PlanarLaser:
             return np.zeros(0, dtype=int), extent
         rel = self.unknown[near, :2] - origin
         d = np.hypot(rel[:, 0], rel[:, 1])
-        radius = self.unknown[near, 2]
+        reach = self.unknown[near, 2] + self._slop  # how far its cells reach from its centre
         centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
-        ratio = np.minimum(radius / np.maximum(d, 1e-9), 1.0)
-        half = np.where(d > radius, np.arcsin(ratio), math.pi)
+        ratio = np.minimum(reach / np.maximum(d, 1e-9), 1.0)
+        half = np.where(d > reach, np.arcsin(ratio), math.pi)
         off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
-        return np.flatnonzero(np.any(np.abs(off) <= half[:, None] + self._step, axis=0)), extent
+        beams = np.flatnonzero(np.any(np.abs(off) <= half[:, None] + _ANGLE_EPS, axis=0))
+        return beams, extent
 
     def _may_face(self, dx: float, dy: float, r: float, yaw: float) -> bool:
         """Whether a beam may point at the thing of radius ``r`` at ``(dx, dy)`` from the
         laser (the test of ``_beams_towards_unknown``, loosened by a rounding margin):
         False when the fan's nearest edge is more than the thing's half-width away."""
-        d = math.hypot(dx, dy)
-        if d <= r:
+        d, reach = math.hypot(dx, dy), r + self._slop
+        if d <= reach:
             return True
         off = (math.atan2(dy, dx) - yaw + math.pi) % (2.0 * math.pi) - math.pi
-        half = math.asin(min(r / d, 1.0))
-        return abs(off) - 0.5 * self.config.fov_rad <= half + self._step + 1e-6
+        half = math.asin(min(reach / d, 1.0))
+        return abs(off) - 0.5 * self.config.fov_rad <= half + _ANGLE_EPS + 1e-6
 
 
 def _no_beams(t: float, max_range: float) -> Scan:

@@ -314,3 +314,24 @@ def test_length_hints_cut_a_path_field_shorter_and_give_the_same_path() -> None:
         field = wrong.get(free, goal, RES, CLEARANCE, start=start)
         np.testing.assert_array_equal(extract_path(field, start), extract_path(whole, start))
     assert shorter >= 3
+
+
+def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> None:
+    rng = np.random.default_rng(8)
+    free = GridMap((0.0, 0.0), RES, office_like(8), 0.2).free.copy()
+    wf.start_session([free])
+    cells = np.argwhere(free)
+    goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+    hints = {goal: wf.distance_field(free, goal, RES)}
+    lasting = DistanceFieldCache(max_fields=2)
+    run_1 = DistanceFieldCache(max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free)
+    field = run_1.get(free, goal, RES, CLEARANCE, start=start)
+    np.testing.assert_array_equal(field, wf.distance_field(free, goal, RES, CLEARANCE))  # whole
+    assert len(lasting) == 1 and len(run_1) == 0
+    run_2 = DistanceFieldCache(max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free)
+    assert run_2.get(free, goal, RES, CLEARANCE, start=start) is field and lasting.hits == 1
+    # Another map (a robot's, with marks) keeps its fields in the run's own cache.
+    marked = close_patches(free, rng, 2)
+    assert marked[goal] and marked[start] and not np.array_equal(marked, free)
+    run_2.get(marked, goal, RES, CLEARANCE, start=start)
+    assert len(run_2) == 1 and len(lasting) == 1

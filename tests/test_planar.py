@@ -15,6 +15,7 @@ import pytest
 import mjsearch  # noqa: F401  (MUJOCO_GL=egl before MuJoCo loads its GL bindings)
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.robot.navigator import Arrived
+from mjsearch.sim import search_world
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.coordinator import EventKind
 from mjsearch.sim.planar import CONTROL_HZ, PlanarEpisode, run_planar
@@ -88,6 +89,19 @@ def test_same_seed_same_run_and_seeds_differ() -> None:
     assert other["targets"] != a["targets"]
     assert a["simulator"] == "planar" and a["outcome"] == "found_all"
     assert a["real_time_factor"] > 1.0
+
+
+def test_a_run_after_another_of_its_world_plans_on_kept_fields_the_same() -> None:
+    """Path fields to the entries on the prior map outlive a run (for the next runs of
+    the world in the process); a run on them is the run without them."""
+    config = dataclasses.replace(BASE, world="office_15", strategy=StrategyConfig(name="PB"))
+    search_world._ENTRY_PATH_FIELDS.clear()  # the first run plans on no kept fields
+    cold = run_planar(config)
+    ((_, kept),) = search_world._ENTRY_PATH_FIELDS.values()
+    assert len(kept) > 0
+    warm = run_planar(config)
+    assert kept.hits > 0
+    assert comparable(cold) == comparable(warm)
 
 
 def test_targets_and_obstacles_are_the_full_runs() -> None:

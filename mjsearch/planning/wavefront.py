@@ -851,6 +851,11 @@ class DistanceFieldCache:
     entries): for such a goal the first cut is ``HINT_REACH`` times the start's hinted
     length instead. A cut only decides how much of the field is computed, never the
     path, so the hints change the cost of a plan, not its result.
+
+    ``lasting`` (a cache that outlives this one, e.g. a world's over all its runs) and
+    ``lasting_map`` (a map, the prior): fields to hinted goals on that map are kept
+    there whole, so that later runs of the same world plan on them at once (same
+    paths: a whole field gives what a cut one gives).
     """
 
     FIRST_REACH = 1.0
@@ -862,12 +867,18 @@ class DistanceFieldCache:
     prior map's path lengths to the entries in 30 planar runs (office_06 to office_40)."""
 
     def __init__(
-        self, max_fields: int = 32, length_hints: dict[Cell, np.ndarray] | None = None
+        self,
+        max_fields: int = 32,
+        length_hints: dict[Cell, np.ndarray] | None = None,
+        lasting: DistanceFieldCache | None = None,
+        lasting_map: np.ndarray | None = None,
     ) -> None:
         if max_fields < 1:
             raise ValueError(f"max_fields must be >= 1, got {max_fields}")
         self.max_fields = max_fields
         self.length_hints = dict(length_hints or {})
+        self.lasting = lasting
+        self._lasting_key = None if lasting_map is None else _map_key(_free_array(lasting_map))
         self.hits = 0
         self.misses = 0
         self._fields: OrderedDict[tuple, tuple[np.ndarray, float]] = OrderedDict()
@@ -896,6 +907,8 @@ class DistanceFieldCache:
         free = _free_array(free)
         g = _goal_cell(free, goal, cell_size)
         map_key = _map_key(free)
+        if self.lasting is not None and map_key == self._lasting_key and g in self.length_hints:
+            return self.lasting.get(free, g, cell_size, clearance)  # whole, kept there
         key = (map_key, g, float(cell_size), clearance)
         cut = start is not None and clearance is not None
         margin = 2.0 * SQRT2 * cell_size * (1.0 + clearance.weight) if cut else 0.0
@@ -921,7 +934,6 @@ class DistanceFieldCache:
             while len(self._fields) > self.max_fields:
                 self._fields.popitem(last=False)
         return entry[0]
-
 
     def _first_cut(
         self, shape, goal: Cell, start: Sequence[int], cell_size: float, clearance: ClearanceCost

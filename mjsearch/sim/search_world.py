@@ -49,12 +49,30 @@ class SearchWorld:
     def path_fields(self, max_fields: int) -> DistanceFieldCache:
         """A run's cache of whole-map path fields (``max_fields`` kept), with the
         prior map's fields to the region entries as its length hints (they set how
-        far a field to an entry is first computed; the paths are the same)."""
+        far a field to an entry is first computed; the paths are the same). Fields to
+        the entries on the prior map itself are kept for the runs of this world
+        (:meth:`entry_path_fields`)."""
         hints = {
             self.grid.world_to_cell(*plan.entry): field
             for plan, field in zip(self.tables.plans, self.tables.entry_fields, strict=True)
         }
-        return DistanceFieldCache(max_fields=max_fields, length_hints=hints)
+        return DistanceFieldCache(
+            max_fields=max_fields,
+            length_hints=hints,
+            lasting=self.entry_path_fields(),
+            lasting_map=self.grid.free,
+        )
+
+    def entry_path_fields(self) -> DistanceFieldCache:
+        """Path fields to the region entries on the prior map, for the runs of this
+        world in this process (one per entry at most, ``rows · cols · 8`` bytes each);
+        kept for the last world asked only, so a worker holds one world's."""
+        held = _ENTRY_PATH_FIELDS.get(id(self))
+        if held is None or held[0] is not self:
+            held = (self, DistanceFieldCache(max_fields=max(len(self.tables.plans), 1)))
+            _ENTRY_PATH_FIELDS.clear()
+            _ENTRY_PATH_FIELDS[id(self)] = held
+        return held[1]
 
     def time_model(self, n_robots: int) -> TimeModel:
         """``TimeModel`` for the first ``n_robots`` spawns (the team ``prepare`` was
@@ -153,6 +171,7 @@ def fixed_targets(world: World) -> list[Target] | None:
 
 
 _CACHE: dict = {}
+_ENTRY_PATH_FIELDS: dict = {}  # id → (the last SearchWorld asked, its entry path fields)
 _FLOOR: dict = {}
 
 

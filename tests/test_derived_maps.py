@@ -51,6 +51,18 @@ def close_patches(free: np.ndarray, rng, n: int) -> np.ndarray:
     return out
 
 
+def prepared_office(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """An office's C-space, prepared as a run's prior map, and its free cells."""
+    free = GridMap((0.0, 0.0), RES, office_like(seed), 0.2).free.copy()
+    wf.start_session([free])
+    return free, np.argwhere(free)
+
+
+def two_cells(cells: np.ndarray, rng) -> tuple[tuple[int, int], tuple[int, int]]:
+    """Two random cells of ``cells`` (a goal and a start)."""
+    return tuple(tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+
+
 def goals_on(free: np.ndarray, rng, n: int) -> list[int]:
     cells = np.argwhere(free)
     picks = cells[rng.integers(len(cells), size=n)]
@@ -155,12 +167,10 @@ def test_a_derived_grid_map_has_the_c_space_of_a_fresh_one() -> None:
 
 def test_a_cut_path_field_gives_the_path_of_the_whole_field() -> None:
     rng = np.random.default_rng(5)
-    free = GridMap((0.0, 0.0), RES, office_like(5), 0.2).free.copy()
-    wf.start_session([free])
-    cells = np.argwhere(free)
+    free, cells = prepared_office(5)
     cut_seen = 0
     for _ in range(12):
-        goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+        goal, start = two_cells(cells, rng)
         whole = wf.distance_field(free, goal, RES, CLEARANCE)
         if not math.isfinite(whole[start]):
             continue
@@ -292,12 +302,10 @@ def test_a_small_map_plans_on_a_graph_of_all_its_cells_with_the_same_numbers(see
 
 def test_length_hints_cut_a_path_field_shorter_and_give_the_same_path() -> None:
     rng = np.random.default_rng(6)
-    free = GridMap((0.0, 0.0), RES, office_like(6), 0.2).free.copy()
-    wf.start_session([free])
-    cells = np.argwhere(free)
+    free, cells = prepared_office(6)
     shorter = 0
     for _ in range(10):
-        goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+        goal, start = two_cells(cells, rng)
         lengths = wf.distance_field(free, goal, RES)  # path lengths, no clearance cost
         if not math.isfinite(lengths[start]):
             continue
@@ -318,10 +326,8 @@ def test_length_hints_cut_a_path_field_shorter_and_give_the_same_path() -> None:
 
 def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> None:
     rng = np.random.default_rng(8)
-    free = GridMap((0.0, 0.0), RES, office_like(8), 0.2).free.copy()
-    wf.start_session([free])
-    cells = np.argwhere(free)
-    goal, start = (tuple(int(v) for v in cells[rng.integers(len(cells))]) for _ in range(2))
+    free, cells = prepared_office(8)
+    goal, start = two_cells(cells, rng)
     hints = {goal: wf.distance_field(free, goal, RES)}
     lasting = DistanceFieldCache(max_fields=2)
     run_1 = DistanceFieldCache(max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free)

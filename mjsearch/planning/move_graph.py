@@ -18,6 +18,11 @@ costs a small fraction of that, and gives the same numbers:
   recomputed near the change are the very values a full rebuild gives; beyond the
   penalty's radius nothing changes.
 
+A derivation may *take over* the last map's arrays (update them in place, leaving that
+graph spent) rather than copy them, when that map will not be planned on again as it is.
+A small grid planned on once has no use for derivation: :func:`cell_cost_graph` builds
+its costs on a graph with a node per cell (the same fixed point, as above).
+
 The grid is a padded flat grid (``wavefront._PaddedGrid``): ``fp`` (flat free cells,
 one blocked cell round the grid), ``N``, ``Hp``, ``Wp``, ``free2``, ``moves()`` and
 ``step_ok()``. Lengths and costs are in cells.

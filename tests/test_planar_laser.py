@@ -105,3 +105,23 @@ def test_rays_stop_past_the_farthest_thing_and_the_scan_is_the_whole_fans() -> N
             np.testing.assert_array_equal(laser.laser.ranges, ranges[off_map])
     # The room's walls lie up to 4 m off, the target within 3 m: rays stop short of 5 m.
     assert reaches and max(reaches) < 3.5
+
+
+def test_a_thing_just_out_of_reach_whose_cells_are_in_reach_gets_its_beams() -> None:
+    own_map, truth = _room()
+    # The laser 1 m from the target's centre, facing it; the centre lies just beyond
+    # reach + radius, so only its cells' fringe is in reach.
+    bearing = math.radians(190.0)
+    ox, oy = TARGET[0] + math.cos(bearing), TARGET[1] + math.sin(bearing)
+    yaw = bearing + math.pi
+    pose = Pose(ox - LASER_MOUNT_M * math.cos(yaw), oy - LASER_MOUNT_M * math.sin(yaw), yaw)
+    reach = 1.0 - TARGET[2] - 0.002
+    a = np.linspace(0.0, 2.0 * math.pi, 16, endpoint=False)
+    outline = np.stack([TARGET[0] + TARGET[2] * np.cos(a), TARGET[1] + TARGET[2] * np.sin(a)], 1)
+    laser = PlanarLaser(truth, [TARGET], [outline], LaserConfig(), reach_m=reach)
+    laser.own_map = own_map
+    points, ranges = _every_beam(truth, pose, laser)
+    want = (ranges <= reach) & ~own_map.is_known(points)
+    assert want.any()
+    assert laser.poll(0.0, pose)
+    np.testing.assert_array_equal(laser.laser.points, points[want])

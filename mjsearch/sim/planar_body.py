@@ -152,7 +152,6 @@ class PlanarLaser:
         self.config = config
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
-        self._step = self.fan[1] - self.fan[0] if len(self.fan) > 1 else 1.0
         # A thing's cells on the true map reach up to a cell's diagonal past its radius
         # (every cell its outline overlaps is occupied).
         self._slop = math.sqrt(2.0) * truth.resolution
@@ -229,7 +228,7 @@ class PlanarLaser:
         near, extent = [], 0.0
         for i, (x, y, r) in enumerate(self._things):
             d = math.hypot(x - ox, y - oy)
-            if d < self.reach_m + r:
+            if d < self.reach_m + r + self._slop:  # some of its cells in reach
                 extent = max(extent, d + r + self._slop)
                 if not self._settled[i] and self._may_face(x - ox, y - oy, r, yaw):
                     near.append(i)

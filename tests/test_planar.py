@@ -97,7 +97,7 @@ def test_a_run_after_another_of_its_world_plans_on_kept_fields_the_same() -> Non
     config = dataclasses.replace(BASE, world="office_15", strategy=StrategyConfig(name="PB"))
     search_world._ENTRY_PATH_FIELDS.clear()  # the first run plans on no kept fields
     cold = run_planar(config)
-    ((_, kept),) = search_world._ENTRY_PATH_FIELDS.values()
+    kept = search_world._ENTRY_PATH_FIELDS["fields"]
     assert len(kept) > 0
     warm = run_planar(config)
     assert kept.hits > 0

@@ -119,10 +119,7 @@ class MoveGraph:
     def clearance_weights(self, grid, clearance, cell_size: float) -> ClearanceWeights:
         """Move costs on ``grid`` (this graph's) under ``clearance`` (a
         ``wavefront.ClearanceCost``), from scratch."""
-        metres = ndimage.distance_transform_edt(grid.free2) * cell_size
-        penalty = np.zeros(grid.fp.size)
-        p2 = penalty[: grid.N].reshape(grid.Hp, grid.Wp)
-        p2[1:-1, 1:-1] = clearance.penalty_of(metres[1:-1, 1:-1])
+        metres, penalty = _penalties(grid, clearance, cell_size)
         costs = np.empty(self.edge_at.shape)
         nodes = self.nodes
         here = 1.0 + 0.5 * penalty[nodes]
@@ -201,15 +198,11 @@ def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:
     few shapes). The costs are those of :meth:`MoveGraph.clearance_weights`, computed
     the same way, so Dijkstra's fields on it are bit-identical (see the module doc).
     """
-    n, wp = grid.N, grid.Wp
-    metres = ndimage.distance_transform_edt(grid.free2) * cell_size
-    # The penalty with a blank margin of one row and cell either side, so that every
-    # move's far end is a slice of it.
-    pad = wp + 1
-    penalty = np.zeros(n + 2 * pad)
-    penalty[pad : pad + n].reshape(grid.Hp, wp)[1:-1, 1:-1] = clearance.penalty_of(
-        metres[1:-1, 1:-1]
-    )
+    n = grid.N
+    # The penalty with a blank row and cell in front, so that every move's far end is
+    # a slice of it.
+    pad = grid.Wp + 1
+    _, penalty = _penalties(grid, clearance, cell_size, front=pad)
     here = 1.0 + 0.5 * penalty[pad : pad + n]
     costs = np.empty((8, n))
     for k, (step, ln) in enumerate(grid.moves()):
@@ -220,6 +213,17 @@ def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:
         costs[k] *= factor
     indices, indptr = _cell_graph_layout(grid)
     return csr_array((costs.T.ravel(), indices, indptr), shape=(n, n))
+
+
+def _penalties(grid, clearance, cell_size: float, front: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """``(metres, penalty)`` of ``grid`` under ``clearance``: each padded cell's clearance
+    ``(Hp, Wp)`` (m, 0 on non-free cells) and its penalty, flat over the padded cells
+    and their tail after ``front`` blank entries (0 on the border)."""
+    metres = ndimage.distance_transform_edt(grid.free2) * cell_size
+    penalty = np.zeros(front + grid.fp.size)
+    p2 = penalty[front : front + grid.N].reshape(grid.Hp, grid.Wp)
+    p2[1:-1, 1:-1] = clearance.penalty_of(metres[1:-1, 1:-1])
+    return metres, penalty
 
 
 _LAYOUTS: OrderedDict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = OrderedDict()

@@ -114,18 +114,17 @@ class RayGrid:
         n = max(int(np.ceil(length.max() / self.step)), 1)
         frac = (np.arange(n) + 0.5) / n  # n samples per segment, spaced ≤ half a cell
         end = length - self.step  # samples past this are in the end's own cell
+
         # Every CLEAR_STRIDE-th sample first: most sight lines cross a wall that those
         # already meet; only the rest take every sample.
-        f = frac[None, self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE]
-        hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
-        hit &= f * length <= end
-        blocked = hit.any(axis=1)
-        if blocked.all():
-            return ~blocked
-        going = np.flatnonzero(~blocked)
-        f = frac[None, :]
-        vx, vy, length = vx[going], vy[going], length[going]
-        hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
-        hit &= f * length <= end[going]
-        blocked[going] = hit.any(axis=1)
+        def blocked_at(f, vx, vy, length, end):  # an occupied sample at fractions f
+            f = f[None, :]
+            hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
+            hit &= f * length <= end
+            return hit.any(axis=1)
+
+        blocked = blocked_at(frac[self.CLEAR_STRIDE // 2 :: self.CLEAR_STRIDE], vx, vy, length, end)
+        if not blocked.all():
+            going = np.flatnonzero(~blocked)
+            blocked[going] = blocked_at(frac, vx[going], vy[going], length[going], end[going])
         return ~blocked

@@ -67,12 +67,12 @@ class SearchWorld:
         """Path fields to the region entries on the prior map, for the runs of this
         world in this process (one per entry at most, ``rows · cols · 8`` bytes each);
         kept for the last world asked only, so a worker holds one world's."""
-        held = _ENTRY_PATH_FIELDS.get(id(self))
-        if held is None or held[0] is not self:
-            held = (self, DistanceFieldCache(max_fields=max(len(self.tables.plans), 1)))
-            _ENTRY_PATH_FIELDS.clear()
-            _ENTRY_PATH_FIELDS[id(self)] = held
-        return held[1]
+        if _ENTRY_PATH_FIELDS.get("world") is not self:
+            _ENTRY_PATH_FIELDS["world"] = self
+            _ENTRY_PATH_FIELDS["fields"] = DistanceFieldCache(
+                max_fields=max(len(self.tables.plans), 1)
+            )
+        return _ENTRY_PATH_FIELDS["fields"]
 
     def time_model(self, n_robots: int) -> TimeModel:
         """``TimeModel`` for the first ``n_robots`` spawns (the team ``prepare`` was
@@ -171,7 +171,7 @@ def fixed_targets(world: World) -> list[Target] | None:
 
 
 _CACHE: dict = {}
-_ENTRY_PATH_FIELDS: dict = {}  # id → (the last SearchWorld asked, its entry path fields)
+_ENTRY_PATH_FIELDS: dict = {}  # "world": the last SearchWorld asked, "fields": its fields
 _FLOOR: dict = {}
 
 

@@ -28,10 +28,13 @@ def _room() -> tuple[OwnMap, RayGrid]:
     return OwnMap(prior, NavigatorConfig()), RayGrid(walls | disc, (0.0, 0.0), RES)
 
 
-def _laser(own_map: OwnMap, truth: RayGrid) -> PlanarLaser:
+def _outline() -> np.ndarray:
     a = np.linspace(0.0, 2.0 * math.pi, 16, endpoint=False)
-    outline = np.stack([TARGET[0] + TARGET[2] * np.cos(a), TARGET[1] + TARGET[2] * np.sin(a)], 1)
-    laser = PlanarLaser(truth, [TARGET], [outline], LaserConfig(), reach_m=5.0)
+    return np.stack([TARGET[0] + TARGET[2] * np.cos(a), TARGET[1] + TARGET[2] * np.sin(a)], 1)
+
+
+def _laser(own_map: OwnMap, truth: RayGrid) -> PlanarLaser:
+    laser = PlanarLaser(truth, [TARGET], [_outline()], LaserConfig(), reach_m=5.0)
     laser.own_map = own_map
     return laser
 
@@ -116,12 +119,46 @@ def test_a_thing_just_out_of_reach_whose_cells_are_in_reach_gets_its_beams() -> 
     yaw = bearing + math.pi
     pose = Pose(ox - LASER_MOUNT_M * math.cos(yaw), oy - LASER_MOUNT_M * math.sin(yaw), yaw)
     reach = 1.0 - TARGET[2] - 0.002
-    a = np.linspace(0.0, 2.0 * math.pi, 16, endpoint=False)
-    outline = np.stack([TARGET[0] + TARGET[2] * np.cos(a), TARGET[1] + TARGET[2] * np.sin(a)], 1)
-    laser = PlanarLaser(truth, [TARGET], [outline], LaserConfig(), reach_m=reach)
+    laser = PlanarLaser(truth, [TARGET], [_outline()], LaserConfig(), reach_m=reach)
     laser.own_map = own_map
     points, ranges = _every_beam(truth, pose, laser)
     want = (ranges <= reach) & ~own_map.is_known(points)
     assert want.any()
     assert laser.poll(0.0, pose)
     np.testing.assert_array_equal(laser.laser.points, points[want])
+
+
+def test_a_laser_far_from_every_thing_skips_them_and_scans_as_a_fresh_one() -> None:
+    """Driving towards the target from out of reach: while every thing was out of reach
+    by more than the laser has moved since, the checks are skipped; every poll hands on
+    what a laser without that memory hands on."""
+    own_map, truth = _room()
+    reach = 1.0
+    laser = PlanarLaser(truth, [TARGET], [_outline()], LaserConfig(), reach_m=reach)
+    laser.own_map = own_map
+    faced = 0
+    for k, x in enumerate(np.arange(0.3, 1.5, 0.04)):
+        pose = Pose(float(x), 1.5, 0.0)
+        fresh = PlanarLaser(truth, [TARGET], [_outline()], LaserConfig(), reach_m=reach)
+        fresh.own_map = own_map
+        t = 0.1 * k
+        assert laser.poll(t, pose) == fresh.poll(t, pose)
+        if fresh.laser.hit.size:
+            faced += 1
+            np.testing.assert_array_equal(laser.laser.points, fresh.laser.points)
+    assert faced > 0  # it came within reach
+
+    class Looks(list):  # counts the passes over the things
+        passes = 0
+
+        def __iter__(self):
+            Looks.passes += 1
+            return super().__iter__()
+
+    skipped = PlanarLaser(truth, [TARGET], [_outline()], LaserConfig(), reach_m=reach)
+    skipped._things = Looks(skipped._things)
+    skipped.poll(0.0, Pose(0.3, 1.5, 0.0))  # 1.7 m off: out of reach by 0.5 m
+    skipped.poll(0.1, Pose(0.5, 1.5, 0.0))  # 0.2 m nearer: still out, not looked at
+    assert Looks.passes == 1
+    skipped.poll(0.2, Pose(1.0, 1.5, 0.0))  # 0.7 m from where it looked: looks again
+    assert Looks.passes == 2 and skipped.beams_cast > 0

@@ -147,3 +147,23 @@ def test_only_busy_lower_index_robots_routes_are_bands(busy):
         0.0, HERE, ROUTE
     )
     assert (move is not None and move.move is Move.EVADE) is busy
+
+
+def test_a_window_plan_asked_again_on_the_same_window_is_reused(monkeypatch):
+    """A robot waiting for one that stands still asks the same detour every check: it is
+    planned once; a change of the window's content, start or goal plans again."""
+    peer = np.array([5.0, 5.0])
+    fresh = _rules(1, Mate(2, peer, busy=False)).check(0.0, HERE, ROUTE)
+    rules = _rules(1, Mate(2, peer, busy=False))
+    calls = []
+    plan = WindowMap.plan
+    monkeypatch.setattr(WindowMap, "plan", lambda self, *a: calls.append(a) or plan(self, *a))
+    first = rules.check(0.0, HERE, ROUTE)
+    again = rules.check(CFG.local_replan_s, HERE, ROUTE)
+    assert first.move is again.move is Move.GO_ROUND and len(calls) == 1
+    np.testing.assert_array_equal(again.path, fresh.path)  # what a plan gives
+    rules.peers[0].position = np.array([5.0, 5.2])  # the other robot moved
+    rules.check(2 * CFG.local_replan_s, HERE, ROUTE)
+    assert len(calls) == 2
+    rules.check(3 * CFG.local_replan_s, HERE + [0.1, 0.0], ROUTE)  # this one moved
+    assert len(calls) == 3

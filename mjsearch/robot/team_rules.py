@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -33,6 +34,8 @@ from mjsearch.robot.own_map import OwnMap
 from mjsearch.robot.polyline import densify, distance_to, rest_of
 from mjsearch.robot.route_planner import RoutePlanner, nearest_cell, waypoints
 from mjsearch.robot.window_map import WindowMap
+
+_WINDOW_PLANS_KEPT = 4
 
 
 class Teammate(Protocol):
@@ -84,6 +87,9 @@ class TeamRules:
         self.waiting = False  # standing still for other robots
         self._wait_since: float | None = None
         self._next_check = -math.inf
+        # The last few window plans by what they depend on: a robot waiting for
+        # another that stands still asks the same again every check.
+        self._window_plans: OrderedDict[tuple, np.ndarray | None] = OrderedDict()
 
     @property
     def yielding(self) -> bool:
@@ -156,10 +162,24 @@ class TeamRules:
             local = WindowMap(self.own_map.grid, here, half)
             local.add_discs(discs, cfg.peer_radius_m)
             local.add_bands(routes, cfg.band_radius_m)
-            path = local.plan(self.planner, here, samples[target])
+            path = self._window_plan(local, here, samples[target])
         if path is None:
             return TeamMove(Move.HOLD)
         return TeamMove(Move.GO_ROUND, np.vstack([path, rest_of(rest, samples[target])[1:]]))
+
+    def _window_plan(self, local: WindowMap, start: np.ndarray, goal: np.ndarray):
+        """``local.plan`` from ``start`` to ``goal``, reused when the same was planned
+        on the same window content lately (the own map's resolution, inflation and
+        origin are fixed, so the key holds all a plan depends on)."""
+        key = local.key(start, goal)
+        if key in self._window_plans:
+            self._window_plans.move_to_end(key)
+            return self._window_plans[key]
+        path = local.plan(self.planner, start, goal)
+        self._window_plans[key] = path
+        while len(self._window_plans) > _WINDOW_PLANS_KEPT:
+            self._window_plans.popitem(last=False)
+        return path
 
     def clear_of_team(self, pts: np.ndarray, discs, routes) -> np.ndarray:
         """Per route point ``(n, 2)``: free on the map and, with the C-space inflation,

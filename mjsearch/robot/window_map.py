@@ -7,6 +7,7 @@ bands, both as obstacles, before the window's C-space inflation. Units: metres.
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import numpy as np
@@ -75,6 +76,19 @@ class WindowMap:
         """The window cell of (x, y), or None outside the window."""
         cell = self.map.world_to_cell(x, y)
         return cell if self.map.contains(*cell) else None
+
+    def key(self, start: np.ndarray, goal: np.ndarray) -> tuple:
+        """What :meth:`plan` depends on, besides the planner and the map's resolution,
+        inflation and origin: the window's place and content, ``start`` and ``goal``."""
+        digest = hashlib.blake2b(np.packbits(self.occupied).tobytes(), digest_size=16)
+        return (
+            self.r0,
+            self.c0,
+            self.occupied.shape,
+            digest.digest(),
+            np.asarray(start, float).tobytes(),
+            np.asarray(goal, float).tobytes(),
+        )
 
     def plan(self, planner: RoutePlanner, start: np.ndarray, goal: np.ndarray) -> np.ndarray | None:
         """Waypoints from ``start`` to ``goal`` on the window's free space, or None."""

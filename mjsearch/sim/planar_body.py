@@ -155,6 +155,11 @@ class PlanarLaser:
         # A thing's cells on the true map reach up to a cell's diagonal past its radius
         # (every cell its outline overlaps is occupied).
         self._slop = math.sqrt(2.0) * truth.resolution
+        # Where the laser stood when every thing was last found out of reach, and how
+        # much nearer the nearest could come (m): until the laser has moved that far
+        # from there, none can be in reach (each is at least as far less the move).
+        self._out_of_reach_from: tuple[float, float] | None = None
+        self._out_of_reach_by = 0.0
         self._scan: Scan | None = None  # the last scan handed on, if the last poll did
         self._scan_time: float | None = None  # when the last scan was taken
         self.sonar: Scan | None = None
@@ -225,13 +230,24 @@ class PlanarLaser:
         map, and how far from ``origin`` the cells of the farthest thing in reach end
         (m)."""
         ox, oy = float(origin[0]), float(origin[1])
+        if self._out_of_reach_from is not None:
+            fx, fy = self._out_of_reach_from
+            if math.hypot(ox - fx, oy - fy) < self._out_of_reach_by:
+                return np.zeros(0, dtype=int), 0.0
         near, extent = [], 0.0
+        in_reach, spare = False, math.inf
         for i, (x, y, r) in enumerate(self._things):
             d = math.hypot(x - ox, y - oy)
             if d < self.reach_m + r + self._slop:  # some of its cells in reach
+                in_reach = True
                 extent = max(extent, d + r + self._slop)
                 if not self._settled[i] and self._may_face(x - ox, y - oy, r, yaw):
                     near.append(i)
+            else:
+                spare = min(spare, d - (self.reach_m + r + self._slop))
+        # A margin well above the rounding of these sums.
+        self._out_of_reach_from = None if in_reach else (ox, oy)
+        self._out_of_reach_by = spare - 1e-9
         own_map = self.own_map
         if own_map is not None:
             for i in near:

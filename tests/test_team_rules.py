@@ -167,3 +167,24 @@ def test_a_window_plan_asked_again_on_the_same_window_is_reused(monkeypatch):
     assert len(calls) == 2
     rules.check(3 * CFG.local_replan_s, HERE + [0.1, 0.0], ROUTE)  # this one moved
     assert len(calls) == 3
+
+
+def test_the_route_is_sampled_only_as_far_as_it_leaves_the_window():
+    """The route's samples and which lie in the window, up to the first one out, are
+    those of the whole route's samples (all of them when none is out)."""
+    from mjsearch.robot.team_rules import _samples_to_first_out
+
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        rest = np.cumsum(rng.normal(0.0, 1.2, (rng.integers(1, 12), 2)), axis=0)
+        here = rest[0] + rng.normal(0.0, 0.3, 2)
+        whole = densify(rest, RES)
+        inside = np.all(np.abs(whole - here) < 3.5, axis=1)
+        samples, got = _samples_to_first_out(rest, here, 3.5, RES)
+        if inside.all():
+            np.testing.assert_array_equal(samples, whole)
+            assert got.all()
+        else:
+            first = int(np.argmin(inside))
+            assert len(samples) > first and not got[first] and got[:first].all()
+            np.testing.assert_array_equal(samples, whole[: len(samples)])

@@ -52,6 +52,23 @@ class Teammate(Protocol):
     def remaining_route(self) -> np.ndarray: ...
 
 
+def _samples_to_first_out(
+    rest: np.ndarray, here: np.ndarray, half: float, step: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """``densify(rest, step)`` and, per sample, whether it lies within ``half`` (m, per
+    axis) of ``here``, as far as the first sample out (or all of it): the segments up
+    to the first vertex out, since a segment between vertices in the box stays in it
+    (the whole, if no sample of those is out)."""
+    out = np.flatnonzero(~np.all(np.abs(rest - here) < half, axis=1))
+    if len(out) and out[0] + 1 < len(rest):
+        samples = densify(rest[: out[0] + 1], step)  # the first samples of the whole
+        inside = np.all(np.abs(samples - here) < half, axis=1)
+        if not inside.all():
+            return samples, inside
+    samples = densify(rest, step)
+    return samples, np.all(np.abs(samples - here) < half, axis=1)
+
+
 class Move(enum.Enum):
     """What the rules ask of the robot."""
 
@@ -148,8 +165,7 @@ class TeamRules:
         cfg, prior = self.config, self.own_map.prior
         half = cfg.interact_m + 1.0
         rest = rest_of(route, here)
-        samples = densify(rest, prior.resolution)
-        inside = np.all(np.abs(samples - here) < half - 0.5, axis=1)
+        samples, inside = _samples_to_first_out(rest, here, half - 0.5, prior.resolution)
         last_in = len(samples) if inside.all() else int(np.argmin(inside))
         ok = self.clear_of_team(samples[:last_in], discs, routes)
         if ok.all():

@@ -72,10 +72,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"[{name}: {time.perf_counter() - start:.1f} s]", file=sys.stderr)
 
     width = max([len(r["name"]) for r in rows] + [10])
-    print(f"{'section':<12}{'benchmark':<{width + 2}}{'value':>12} {'unit':<10}{'target':<14}note")
+    sw = max([len(r["section"]) + 2 for r in rows] + [12])
+    header = f"{'section':<{sw}}{'benchmark':<{width + 2}}{'value':>12} {'unit':<10}"
+    print(f"{header}{'target':<14}note")
     for r in rows:
         print(
-            f"{r['section']:<12}{r['name']:<{width + 2}}{r['value']:>12.4g} {r['unit']:<10}"
+            f"{r['section']:<{sw}}{r['name']:<{width + 2}}{r['value']:>12.4g} {r['unit']:<10}"
             f"{r.get('target') or '':<14}{r.get('note', '')}"
         )
     if args.json:

@@ -6,7 +6,9 @@ The real-time factor is sim time over the wall time of the search itself (the wo
 tables prepared beforehand, as a batch worker keeps them). The sweep's time is
 estimated from a sample: every cell of Fig. 5.2 (7 worlds × RS/PB/DPE) at a few seeds,
 run in this one process, scaled to 35 seeds and divided by two cores (worlds prepared
-once per worker, as the batch does; the preparation is counted).
+once per worker, as the batch does; the preparation is counted). The estimate runs
+high: seeds 0-1 hold the slowest office_25 runs. ``python scripts/bench.py
+planar_sweep`` runs the whole sweep on two workers instead (about 10 minutes).
 """
 
 from __future__ import annotations

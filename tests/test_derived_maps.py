@@ -341,3 +341,76 @@ def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> Non
     assert marked[goal] and marked[start] and not np.array_equal(marked, free)
     run_2.get(marked, goal, RES, CLEARANCE, start=start)
     assert len(run_2) == 1 and len(lasting) == 1
+
+
+def _same_subgoal_tables(whole: wf._GridIndex, derived: wf._GridIndex) -> None:
+    a, b = whole.subgoals, derived.subgoals
+    np.testing.assert_array_equal(a.mask, b.mask)
+    np.testing.assert_array_equal(a.sub_id, b.sub_id)
+    for e in a.next_sg:
+        np.testing.assert_array_equal(a.next_sg[e], b.next_sg[e])
+    for name in ("indptr", "indices"):
+        np.testing.assert_array_equal(getattr(a.graph, name), getattr(b.graph, name))
+    np.testing.assert_array_equal(a.graph.data.view(np.int64), b.graph.data.view(np.int64))
+    assert a.max_dist == b.max_dist
+    rays = []  # as sets: their order differs, and nothing reads it
+    for g in (a, b):
+        cols = (g.ray_cells.tolist(), g.sub[g.ray_owner].tolist(), g.ray_len.tolist())
+        rays.append(sorted(zip(*cols, strict=True)))
+    assert rays[0] == rays[1]
+    for axis in (0, 1):
+        for k in (0, 1):
+            np.testing.assert_array_equal(
+                whole.scan.offsets[axis][k].view(np.int64),
+                derived.scan.offsets[axis][k].view(np.int64),
+            )
+    assert whole.scan.tol == derived.scan.tol
+    np.testing.assert_array_equal(whole.labels, derived.labels)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_subgoal_tables_derived_from_the_last_maps_are_those_of_a_rebuild(seed) -> None:
+    """A chain of maps, each with a few more closed patches (a robot's marks), some far
+    apart: each map's subgoals, their graph and rays, next-subgoal tables and scan
+    layout, derived from the last map's, equal a build from scratch, and so do the
+    exact fields (bit for bit)."""
+    rng = np.random.default_rng(seed)
+    free = GridMap((0.0, 0.0), RES, office_like(seed), 0.2).free.copy()
+    last = wf._GridIndex(free)
+    last.prepare()
+    derived_count = 0
+    for step in range(6):
+        free = close_patches(free, rng, 1 if step % 3 else 2)
+        whole, derived = wf._GridIndex(free), wf._GridIndex(free)
+        whole.prepare()
+        derived.prepare(last)
+        derived_count += derived.subgoals.changed is not None
+        _same_subgoal_tables(whole, derived)
+        for g in goals_on(free, rng, 3):
+            goal = divmod(g, free.shape[1] + 2)
+            goal = (goal[0] - 1, goal[1] - 1)
+            np.testing.assert_array_equal(
+                whole.field(goal).view(np.int64), derived.field(goal).view(np.int64)
+            )
+        last = derived
+    assert derived_count >= 4  # most were derived, not built whole
+
+
+def test_subgoal_tables_are_built_whole_when_a_map_is_not_a_closing_of_the_base() -> None:
+    free = GridMap((0.0, 0.0), RES, office_like(3), 0.2).free.copy()
+    base = wf._GridIndex(free)
+    base.prepare()
+    opened = free.copy()
+    opened[100:104, 100:104] = True  # free here, not in the base
+    other = wf._GridIndex(opened)
+    other.prepare(base)
+    assert other.subgoals.changed is None
+    spread = free.copy()
+    spread[5:8, 5:8] = spread[-8:-5, -8:-5] = False  # far apart: most rows and columns
+    index = wf._GridIndex(spread)
+    index.prepare(base)
+    assert index.subgoals.changed is None
+    whole = wf._GridIndex(spread)
+    whole.prepare()
+    _same_subgoal_tables(whole, index)
+    assert wf._INDEXES.prepared_base(wf._GridIndex(spread)) is None  # none held

@@ -25,7 +25,10 @@ Eight-Neighbor Grids", ICAPS 2013:
    *diagonal-first* path (all diagonal moves, then all straight moves of one
    direction) between them is free and passes no other subgoal. Edges are found
    by casting the four diagonal rays of each subgoal and looking up the first
-   subgoal along the straight runs that leave each ray cell.
+   subgoal along the straight runs that leave each ray cell. A map with a few more
+   blocked cells than a prepared one (a robot's map after laser marks) derives all
+   this from it: only the subgoals whose rays meet the change cast theirs again
+   (``_SubgoalGraph._derive``; the same tables as a build from scratch).
 2. Per goal: the goal joins the graph the same way and SciPy's Dijkstra on that
    small graph (hundreds to a few thousand nodes) gives every subgoal's exact
    distance (shortest grid paths turn only at subgoals, op. cit.).
@@ -235,32 +238,135 @@ class _SubgoalGraph:
     only ``mask`` and ``sub`` are built.
     """
 
-    def __init__(self, grid: _PaddedGrid) -> None:
+    def __init__(self, grid: _PaddedGrid, base: _SubgoalGraph | None = None) -> None:
         # A proxy: the grid (an index) owns its subgoals, and a plain reference back
         # would make a cycle that only the garbage collector frees.
         self.grid = weakref.proxy(grid)
+        # The rows and columns in which this map differs from the one it was derived
+        # from (None: built whole).
+        self.changed: tuple[slice, slice] | None = None
+        if base is not None and self._derive(base):
+            return
         self.mask = np.zeros_like(grid.fp)
         self.mask[: grid.N] = _subgoal_mask(grid.free2).ravel()
         self.sub = np.flatnonzero(self.mask)
         self.usable = self.sub.size <= _MAX_SUBGOALS
         if not self.usable:
             return
-        sub_id = np.full(grid.fp.size, -1, dtype=np.int64)
-        sub_id[self.sub] = np.arange(self.sub.size)
-        self.sub_id = sub_id
-        self.next_sg = {e: self._next_subgoal(e) for e in (1, -1, grid.Wp, -grid.Wp)}
-        self.graph = self._graph(*self._cast_rays())
+        self._number_subgoals()
+        self.next_sg = {}
+        for e in (1, -1, grid.Wp, -grid.Wp):
+            self.next_sg[e] = np.full(grid.fp.size, -1, dtype=np.int32)
+            self.next_sg[e][: grid.N] = self._next_subgoal(e).ravel()
+        src, dst, wts = self._cast_rays(self.sub)
+        self._keep_found(self.sub, src, dst, wts)
+        self.graph = self._graph(self._found_ids())
         self.max_dist = self._max_dist()
 
-    def _cast_rays(self) -> tuple[list, list, list]:
-        """Keep the diagonal rays of every subgoal, each cut after its first subgoal
-        (the ray goes on as that subgoal's own); return the edges they and the
-        straight runs give, as lists of (source id, target id, length) arrays."""
+    def _number_subgoals(self) -> None:
+        self.sub_id = np.full(self.grid.fp.size, -1, dtype=np.int64)
+        self.sub_id[self.sub] = np.arange(self.sub.size)
+
+    def _keep_found(self, origins: np.ndarray, src: list, dst: list, wts: list) -> None:
+        """Keep the edges found from ``origins`` (``src``: indices into them, ``dst``:
+        subgoal ids) as flat cells, for a map derived from this one."""
+        self._found = (
+            origins[np.concatenate(src)] if src else np.zeros(0, np.int64),
+            self.sub[np.concatenate(dst)] if dst else np.zeros(0, np.int64),
+            np.concatenate(wts) if wts else np.zeros(0),
+        )
+
+    def _found_ids(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        src, dst, w = self._found
+        return self.sub_id[src], self.sub_id[dst], w
+
+    def _derive(self, base: _SubgoalGraph) -> bool:
+        """Build from ``base``, the subgoals of a map whose free cells are these plus a
+        few more (closed now), what the whole build gives, recomputing only what the
+        closed cells can change; False (nothing built) when that is not worth it.
+
+        A cell's subgoal status depends on its 3 × 3 neighbourhood, a row's next-subgoal
+        entries (±1) on that row and a column's (±Wp) on that column, so those are
+        redone within a cell of the closed cells' bounding box and on its rows and
+        columns. A subgoal's rays and edges depend on the free cells, moves and
+        subgoals along its rays and on the next-subgoal entries of its ray cells: a
+        subgoal none of whose ray cells (nor itself) lies in the box or has a changed
+        entry keeps its rays and edges; the others, and new subgoals, cast theirs again.
+        """
+        grid = self.grid
+        Hp, Wp, N = grid.Hp, grid.Wp, grid.N
+        bgrid = base.grid
+        if not base.usable or bgrid.fp.shape != grid.fp.shape:
+            return False
+        closed = np.flatnonzero(bgrid.fp[:N] & ~grid.fp[:N])
+        if closed.size == 0 or np.any(grid.fp[:N] & ~bgrid.fp[:N]):
+            return False
+        rows, cols = np.divmod(closed, Wp)
+        r0, r1 = max(int(rows.min()) - 1, 1), min(int(rows.max()) + 2, Hp - 1)
+        c0, c1 = max(int(cols.min()) - 1, 1), min(int(cols.max()) + 2, Wp - 1)
+        if (r1 - r0) * Wp + (c1 - c0) * Hp > N // 4:  # redoing that much costs as much
+            return False
+        self.changed = (slice(r0, r1), slice(c0, c1))
+        self.mask = base.mask.copy()
+        m2 = self.mask[:N].reshape(Hp, Wp)
+        m2[r0:r1, c0:c1] = _subgoal_mask(grid.free2[r0 - 1 : r1 + 1, c0 - 1 : c1 + 1])[1:-1, 1:-1]
+        self.sub = np.flatnonzero(self.mask)
+        self.usable = self.sub.size <= _MAX_SUBGOALS
+        if not self.usable:
+            return True
+        self._number_subgoals()
+        touched = np.zeros(grid.fp.size, dtype=bool)  # cells whose rays may differ
+        t2 = touched[:N].reshape(Hp, Wp)
+        t2[r0 - 1 : r1 + 1, c0 - 1 : c1 + 1] = True
+        self.next_sg = {}
+        for e, block in (
+            (1, np.s_[r0:r1, :]),
+            (-1, np.s_[r0:r1, :]),
+            (Wp, np.s_[:, c0:c1]),
+            (-Wp, np.s_[:, c0:c1]),
+        ):
+            table = base.next_sg[e].copy()
+            t = table[:N].reshape(Hp, Wp)
+            fresh = self._next_subgoal(e, block)
+            t2[block] |= fresh != t[block]
+            t[block] = fresh
+            self.next_sg[e] = table
+        # Subgoals whose rays or straight edges may differ, and new ones: cast again.
+        owners = base.sub[base.ray_owner]
+        redo = np.zeros(grid.fp.size, dtype=bool)
+        redo[owners[touched[base.ray_cells]]] = True
+        redo[base.sub[touched[base.sub]]] = True
+        redo |= self.mask & ~base.mask
+        again = self.sub[redo[self.sub]]
+        src, dst, w = base._found
+        kept = ~redo[src] & self.mask[src]
+        if not self.mask[dst[kept]].all():  # cannot happen (see above): build whole
+            self.changed = None
+            return False
+        rays = ~redo[owners] & self.mask[owners]
+        kept_cells, kept_owner, kept_len = base.ray_cells[rays], owners[rays], base.ray_len[rays]
+        new_src, new_dst, new_w = self._cast_rays(again)
+        self._keep_found(again, new_src, new_dst, new_w)
+        self._found = tuple(
+            np.concatenate([a[kept], b]) for a, b in zip(base._found, self._found, strict=True)
+        )
+        self.ray_cells = np.concatenate([kept_cells, self.ray_cells])
+        self.ray_owner = self.sub_id[np.concatenate([kept_owner, again[self.ray_owner]])]
+        self.ray_len = np.concatenate([kept_len, self.ray_len])
+        self.graph = self._graph(self._found_ids())
+        self.max_dist = self._max_dist()
+        return True
+
+    def _cast_rays(self, origins: np.ndarray) -> tuple[list, list, list]:
+        """Keep the diagonal rays of the subgoals ``origins`` (flat cells), each cut
+        after its first subgoal (the ray goes on as that subgoal's own), their owners
+        as indices into ``origins``; return the edges they and the straight runs give,
+        as lists of (origin index, target id, length) arrays."""
         cells, owner, lengths = [], [], []
-        src, dst, wts = self._straight_edges(self.sub)
+        src, dst, wts = self._straight_edges(origins)
         for step, straights in self.grid.diagonals():
-            for lo in range(0, self.sub.size, 2048):
-                c, o, k = self._rays(self.sub[lo : lo + 2048], step)
+            for lo in range(0, origins.size, 2048):
+                c, o, k = self._rays(origins[lo : lo + 2048], step)
                 o = o + lo
                 cells.append(c)
                 owner.append(o)
@@ -273,15 +379,12 @@ class _SubgoalGraph:
         self.ray_len = np.concatenate(lengths) if lengths else np.zeros(0)
         return src, dst, wts
 
-    def _graph(self, src: list, dst: list, wts: list) -> csr_array:
-        """The undirected subgoal graph (CSR, sorted indices) of the found edges."""
+    def _graph(self, edges: tuple[np.ndarray, np.ndarray, np.ndarray]) -> csr_array:
+        """The undirected subgoal graph (CSR, sorted indices) of the found edges
+        (source ids, target ids, lengths)."""
         n = self.sub.size
-        if src:
-            i, j, w = np.concatenate(src), np.concatenate(dst), np.concatenate(wts)
-            i, j, w = np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w])
-        else:
-            i = j = np.zeros(0, np.int64)
-            w = np.zeros(0)
+        i, j, w = edges
+        i, j, w = np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w])
         # Duplicates (found from both ends) have equal weights; keep one.
         _, first = np.unique(i * max(n, 1) + j, return_index=True)
         graph = csr_array((w[first], (i[first], j[first])), shape=(n, n))
@@ -328,15 +431,18 @@ class _SubgoalGraph:
             wts.append(SQRT2 * k[ok] + np.abs(t[ok] - c[ok]) / abs(e))
         return src, dst, wts
 
-    def _next_subgoal(self, e: int) -> np.ndarray:
-        """For each cell, the first subgoal strictly beyond it in direction ``e``
-        within its free run, else -1."""
+    def _next_subgoal(self, e: int, block: tuple[slice, slice] = np.s_[:, :]) -> np.ndarray:
+        """For each cell of ``block`` of the padded grid (whole rows for ``e = ±1``,
+        whole columns for ``±Wp``), the first subgoal strictly beyond it in direction
+        ``e`` within its free run, else -1: ``(rows, cols)`` int32."""
         grid = self.grid
         Hp, Wp = grid.Hp, grid.Wp
         axis = 1 if abs(e) == 1 else 0
-        sg = self.mask[: grid.N].reshape(Hp, Wp)
-        blocked = ~grid.free2
-        idx = np.arange(grid.N, dtype=np.int64).reshape(Hp, Wp)
+        sg = self.mask[: grid.N].reshape(Hp, Wp)[block]
+        blocked = ~grid.free2[block]
+        rows = np.arange(Hp, dtype=np.int64)[block[0]]
+        cols = np.arange(Wp, dtype=np.int64)[block[1]]
+        idx = rows[:, None] * Wp + cols[None, :]  # flat indices of the block's cells
         big = np.int64(grid.N + 1)
         if e > 0:
             rev = (slice(None), slice(None, None, -1)) if axis == 1 else slice(None, None, -1)
@@ -351,9 +457,7 @@ class _SubgoalGraph:
             nsg = _shift2(nsg, 1, axis, -1)
             nbl = _shift2(nbl, 1, axis, -1)
             ok = nsg > nbl
-        out = np.full(grid.fp.size, -1, dtype=np.int32)
-        out[: grid.N] = np.where(ok & (nsg >= 0), nsg, -1).ravel()
-        return out
+        return np.where(ok & (nsg >= 0), nsg, -1).astype(np.int32)
 
     def _rays(self, origins: np.ndarray, step: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Cells of the diagonal rays from ``origins`` along ``step``, each ray cut
@@ -411,6 +515,16 @@ class _SubgoalGraph:
         return dijkstra(aug, indices=n)[:n]
 
 
+def _run_ids(f2: np.ndarray, axis: int) -> np.ndarray:
+    """Per cell of ``f2`` (bool), the number of free runs along ``axis`` that start at
+    or before it in its row (``axis=1``) or column (``axis=0``)."""
+    if axis == 1:
+        before = np.pad(f2[:, :-1], ((0, 0), (1, 0)))
+    else:
+        before = np.pad(f2[:-1, :], ((1, 0), (0, 0)))
+    return np.cumsum(f2 & ~before, axis=axis, dtype=np.int64)
+
+
 def _subgoal_mask(free2: np.ndarray) -> np.ndarray:
     """Subgoals of a padded grid: free cells with a blocked diagonal neighbour and
     both cells beside that diagonal free (a convex obstacle corner)."""
@@ -426,16 +540,19 @@ def _subgoal_mask(free2: np.ndarray) -> np.ndarray:
 
 class _ScanLayout:
     """Run ids and offsets for the segmented row and column scans (``_scan``) of
-    one grid whose finite distances are at most ``max_dist`` cells."""
+    one grid whose finite distances are at most ``max_dist`` cells; from ``base``'s
+    (the layout of a map that differs only in the rows ``changed[0]`` and the
+    columns ``changed[1]``) where the offsets' scale is the same."""
 
-    def __init__(self, grid: _PaddedGrid, max_dist: float) -> None:
+    def __init__(
+        self,
+        grid: _PaddedGrid,
+        max_dist: float,
+        base: _ScanLayout | None = None,
+        changed: tuple[slice, slice] | None = None,
+    ) -> None:
         Hp, Wp = grid.Hp, grid.Wp
         f2 = grid.free2
-        start_col = f2 & ~np.pad(f2[:, :-1], ((0, 0), (1, 0)))
-        start_row = f2 & ~np.pad(f2[:-1, :], ((1, 0), (0, 0)))
-        seg_col = np.cumsum(start_col, axis=1, dtype=np.int64)
-        seg_row = np.cumsum(start_row, axis=0, dtype=np.int64)
-        max_seg = int(max(seg_col.max(initial=0), seg_row.max(initial=0)))
         # Scan offsets position ± big · run id (see _scan): big exceeds twice any
         # distance plus any position, so values crossing a blocked cell land above
         # big / 2 and true ones below.
@@ -444,10 +561,25 @@ class _ScanLayout:
         self.big = big
         col = np.arange(Wp, dtype=float)[None, :]
         row = np.arange(Hp, dtype=float)[:, None]
-        self.offsets = {
-            1: (col + big * seg_col, (Wp - 1 - col) - big * seg_col),
-            0: (row + big * seg_row, (Hp - 1 - row) - big * seg_row),
-        }
+        rows, cols = np.s_[:], np.s_[:]
+        if base is not None and changed is not None and base.big == big:
+            # Run ids count along each row (column) alone: only the changed ones move.
+            rows, cols = changed
+            offsets = {axis: tuple(a.copy() for a in pair) for axis, pair in base.offsets.items()}
+            self.runs = {axis: counts.copy() for axis, counts in base.runs.items()}
+        else:
+            offsets = {axis: (np.empty((Hp, Wp)), np.empty((Hp, Wp))) for axis in (1, 0)}
+            self.runs = {1: np.zeros(Hp, dtype=np.int64), 0: np.zeros(Wp, dtype=np.int64)}
+        seg_col = _run_ids(f2[rows, :], axis=1)
+        seg_row = _run_ids(f2[:, cols], axis=0)
+        offsets[1][0][rows, :] = col + big * seg_col
+        offsets[1][1][rows, :] = (Wp - 1 - col) - big * seg_col
+        offsets[0][0][:, cols] = row + big * seg_row
+        offsets[0][1][:, cols] = (Hp - 1 - row) - big * seg_row
+        self.offsets = offsets
+        self.runs[1][rows] = seg_col.max(axis=1, initial=0)  # runs per row, per column
+        self.runs[0][cols] = seg_row.max(axis=0, initial=0)
+        max_seg = int(max(self.runs[1].max(initial=0), self.runs[0].max(initial=0)))
         # Rounding in d - offset + offset is a few ulps of the largest offset.
         self.tol = 64.0 * float(np.spacing(big * (max_seg + 1) + reach))
 
@@ -509,18 +641,26 @@ class _GridIndex(_PaddedGrid):
             self._base = weakref.ref(best)
             self._closed = np.flatnonzero(best.fp > self.fp)
 
-    def prepare(self) -> None:
-        """Build what ``field`` needs (subgoals, their graph and rays, scan offsets)."""
+    def prepare(self, base: _GridIndex | None = None) -> None:
+        """Build what ``field`` needs (subgoals, their graph and rays, scan offsets);
+        from ``base``'s subgoals, if given (a prepared map whose free cells hold
+        these: see ``_SubgoalGraph._derive``)."""
         with self._lock:
             if self._ready:
                 return
-            self.subgoals = _SubgoalGraph(self)
+            self.subgoals = _SubgoalGraph(self, None if base is None else base.subgoals)
             self.use_subgoals = self.subgoals.usable
             if self.use_subgoals:
                 # With no corner cutting a diagonal move implies a 4-connected detour,
                 # so the components of the move graph are the 4-connected ones (0: blocked).
                 self.labels = ndimage.label(self.free2)[0]
-                self.scan = _ScanLayout(self, self.subgoals.max_dist)
+                derived = base is not None and self.subgoals.changed is not None
+                self.scan = _ScanLayout(
+                    self,
+                    self.subgoals.max_dist,
+                    base.scan if derived else None,
+                    self.subgoals.changed,
+                )
             self._ready = True
 
     @property
@@ -536,7 +676,8 @@ class _GridIndex(_PaddedGrid):
     def field(self, goal: Cell) -> np.ndarray:
         """Exact distance field (cells, padded ``(Hp, Wp)``) to ``goal``."""
         fg = (goal[0] + 1) * self.Wp + goal[1] + 1
-        self.prepare()
+        if not self._ready:
+            self.prepare(_INDEXES.prepared_base(self))
         if not self.use_subgoals:
             return self.dijkstra_field(fg)
         dist = self.subgoals.seeded_field(fg)
@@ -705,6 +846,22 @@ class _IndexCache:
         with self._lock:
             self._items = items
             self._pinned = OrderedDict(list(items.items())[-_PINNED_MAPS:])
+
+    def prepared_base(self, index: _GridIndex) -> _GridIndex | None:
+        """The held index with its subgoals built whose free cells hold ``index``'s
+        with the fewest more, if any (its subgoals derive ``index``'s)."""
+        with self._lock:
+            held = list(self._items.values()) + list(self._pinned.values())
+        best, fewest = None, None
+        for base in held:
+            if base is index or not base._ready or not base.use_subgoals:
+                continue
+            if base.fp.shape != index.fp.shape or np.any(index.fp > base.fp):
+                continue
+            more = int(np.count_nonzero(base.fp)) - int(np.count_nonzero(index.fp))
+            if more > 0 and (fewest is None or more < fewest):
+                best, fewest = base, more
+        return best
 
     def holds(self, free: np.ndarray) -> bool:
         """Whether ``free``'s precomputation is kept (then planning on it starts at once)."""

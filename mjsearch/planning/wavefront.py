@@ -57,7 +57,7 @@ import math
 import threading
 import weakref
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -627,19 +627,24 @@ class _GridIndex(_PaddedGrid):
     def adopt(self, candidates: Sequence[_GridIndex]) -> None:
         """Take as base the candidate with a built move graph whose free cells hold
         these with the fewest more, if any."""
-        best, fewest = None, None
-        for base in candidates:
-            if base._full is None or base.fp.shape != self.fp.shape or base is self:
-                continue
-            if np.any(self.fp > base.fp):
-                continue
-            more = int(np.count_nonzero(base.fp)) - int(np.count_nonzero(self.fp))
-            if more > 0 and (fewest is None or more < fewest):
-                best, fewest = base, more
+        best = self.closest_superset(c for c in candidates if c._full is not None)
         if best is not None:
             self._base_full, self._base_weights = best._full, best._weights
             self._base = weakref.ref(best)
             self._closed = np.flatnonzero(best.fp > self.fp)
+
+    def closest_superset(self, candidates: Iterable[_GridIndex]) -> _GridIndex | None:
+        """The candidate of this shape whose free cells hold these with the fewest
+        more (at least one more), if any."""
+        best, fewest = None, None
+        own = int(np.count_nonzero(self.fp))
+        for base in candidates:
+            if base is self or base.fp.shape != self.fp.shape or np.any(self.fp > base.fp):
+                continue
+            more = int(np.count_nonzero(base.fp)) - own
+            if more > 0 and (fewest is None or more < fewest):
+                best, fewest = base, more
+        return best
 
     def prepare(self, base: _GridIndex | None = None) -> None:
         """Build what ``field`` needs (subgoals, their graph and rays, scan offsets);
@@ -654,12 +659,9 @@ class _GridIndex(_PaddedGrid):
                 # With no corner cutting a diagonal move implies a 4-connected detour,
                 # so the components of the move graph are the 4-connected ones (0: blocked).
                 self.labels = ndimage.label(self.free2)[0]
-                derived = base is not None and self.subgoals.changed is not None
+                changed = self.subgoals.changed  # None unless derived from base's
                 self.scan = _ScanLayout(
-                    self,
-                    self.subgoals.max_dist,
-                    base.scan if derived else None,
-                    self.subgoals.changed,
+                    self, self.subgoals.max_dist, base.scan if changed else None, changed
                 )
             self._ready = True
 
@@ -852,16 +854,7 @@ class _IndexCache:
         with the fewest more, if any (its subgoals derive ``index``'s)."""
         with self._lock:
             held = list(self._items.values()) + list(self._pinned.values())
-        best, fewest = None, None
-        for base in held:
-            if base is index or not base._ready or not base.use_subgoals:
-                continue
-            if base.fp.shape != index.fp.shape or np.any(index.fp > base.fp):
-                continue
-            more = int(np.count_nonzero(base.fp)) - int(np.count_nonzero(index.fp))
-            if more > 0 and (fewest is None or more < fewest):
-                best, fewest = base, more
-        return best
+        return index.closest_superset(h for h in held if h._ready and h.use_subgoals)
 
     def holds(self, free: np.ndarray) -> bool:
         """Whether ``free``'s precomputation is kept (then planning on it starts at once)."""

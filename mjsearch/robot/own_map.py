@@ -64,7 +64,7 @@ class OwnMap:
     def is_known(self, pts: np.ndarray) -> np.ndarray:
         """Per world point: is it on the map (near a mapped or marked obstacle, or off
         the grid)?"""
-        return self._known_grid.occupied_at_coords(pts[:, 0], pts[:, 1])
+        return self.is_known_at(pts[:, 0], pts[:, 1])
 
     def is_known_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """:meth:`is_known` for points given as their ``x`` and ``y`` (m, two arrays)."""

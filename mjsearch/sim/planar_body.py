@@ -238,16 +238,16 @@ class PlanarLaser:
         in_reach, spare = False, math.inf
         for i, (x, y, r) in enumerate(self._things):
             d = math.hypot(x - ox, y - oy)
-            if d < self.reach_m + r + self._slop:  # some of its cells in reach
+            limit = self.reach_m + r + self._slop  # its cells in reach nearer than this
+            if d < limit:
                 in_reach = True
                 extent = max(extent, d + r + self._slop)
                 if not self._settled[i] and self._may_face(x - ox, y - oy, r, yaw):
                     near.append(i)
             else:
-                spare = min(spare, d - (self.reach_m + r + self._slop))
-        # A margin well above the rounding of these sums.
+                spare = min(spare, d - limit)
         self._out_of_reach_from = None if in_reach else (ox, oy)
-        self._out_of_reach_by = spare - 1e-9
+        self._out_of_reach_by = spare - 1e-9  # a margin well above these sums' rounding
         own_map = self.own_map
         if own_map is not None:
             for i in near:

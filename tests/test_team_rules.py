@@ -140,6 +140,19 @@ def test_the_window_map_draws_discs_and_bands_and_plans_round_them():
     assert window.plan(planner, np.array([4.0, 5.0]), np.array([5.0, 5.0])) is None
 
 
+def test_a_window_cut_in_two_gives_no_plan_without_a_distance_field(monkeypatch):
+    """Start and goal in different parts of the window (a wall of discs between): no
+    plan, as the planner finds, and no distance field is computed for it."""
+    window = WindowMap(_open_map(), np.array([5.0, 5.0]), 2.0)
+    window.add_bands([np.array([[5.0, 2.5], [5.0, 7.5]])], 0.2)
+    planner = RoutePlanner(RES, CFG)
+    free = window.map.free
+    start, goal = window.cell(4.0, 5.0), window.cell(6.0, 5.0)
+    assert planner.cells(free, start, goal) is None  # the planner's own answer
+    monkeypatch.setattr(RoutePlanner, "cells", lambda *a, **k: pytest.fail("planned"))
+    assert window.plan(planner, np.array([4.0, 5.0]), np.array([6.0, 5.0])) is None
+
+
 @pytest.mark.parametrize("busy", [True, False])
 def test_only_busy_lower_index_robots_routes_are_bands(busy):
     first_route = np.array([[1.5, 5.0], [9.0, 5.0]])

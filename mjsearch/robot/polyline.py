@@ -27,16 +27,32 @@ def distance_to(polyline: np.ndarray, point: np.ndarray) -> float:
     return float(np.hypot(*(rest_of(polyline, point)[0] - point)))
 
 
-def densify(points: np.ndarray, step: float) -> np.ndarray:
-    """Points along the polyline ``points`` at most ``step`` m apart, its vertices kept."""
-    if len(points) < 2:
-        return points.reshape(-1, 2)
-    out = [points[:1]]
-    for a, b in zip(points[:-1], points[1:], strict=True):
-        n = max(int(math.ceil(math.hypot(*(b - a)) / step)), 1)
-        t = np.arange(1, n + 1)[:, None] / n
-        out.append(a + t * (b - a))
-    return np.vstack(out)
+def densify(
+    points: np.ndarray, step: float, box: tuple[np.ndarray, np.ndarray] | None = None
+) -> np.ndarray:
+    """Points along the polyline ``points`` at most ``step`` m apart, its vertices kept;
+    with ``box`` = (lo, hi) (world xy corners, m), only those within it (segments that
+    miss the box are not sampled at all).
+
+    Segment ``a → b`` is sampled at ``a + (k / n) · (b − a)``, ``k = 1 … n``, with
+    ``n = ⌈|b − a| / step⌉`` (at least 1): all segments at once, the same numbers."""
+    points = points.reshape(-1, 2)
+    a, d = points[:-1], points[1:] - points[:-1]
+    n = np.array(
+        [max(int(math.ceil(math.hypot(dx, dy) / step)), 1) for dx, dy in d.tolist()], np.int64
+    )
+    if box is not None and len(d):
+        # A sample lies between its segment's ends (to rounding: the margin).
+        ends_lo = np.minimum(points[:-1], points[1:]) - 1e-9
+        ends_hi = np.maximum(points[:-1], points[1:]) + 1e-9
+        meets = np.all((ends_hi >= box[0]) & (ends_lo <= box[1]), axis=1)
+        a, d, n = a[meets], d[meets], n[meets]
+    seg = np.repeat(np.arange(len(n)), n)
+    k = np.arange(1, seg.size + 1) - np.repeat(np.cumsum(n) - n, n)
+    out = np.vstack([points[:1], a[seg] + (k / n[seg])[:, None] * d[seg]])
+    if box is not None:
+        out = out[np.all((out >= box[0]) & (out <= box[1]), axis=1)]
+    return out
 
 
 def within(pts: np.ndarray, x: float, y: float, radius: float) -> np.ndarray:

@@ -213,8 +213,7 @@ class TeamRules:
         reach2 = reach**2
         lo, hi = pts.min(axis=0) - reach, pts.max(axis=0) + reach
         for route in routes:
-            band = densify(route, grid.resolution)
-            band = band[np.all((band >= lo) & (band <= hi), axis=1)]  # near the points only
+            band = densify(route, grid.resolution, box=(lo, hi))  # near the points only
             if len(band) and ok.any():
                 d2 = ((pts[:, None, :] - band[None, :, :]) ** 2).sum(axis=2)
                 ok &= d2.min(axis=1) > reach2
@@ -240,7 +239,7 @@ class TeamRules:
         reach = distance_field(free, start, res)
         ok = np.isfinite(reach) & (base.map.clearance >= cfg.stand_clearance_m)
         keep_off = [np.asarray(positions).reshape(-1, 2)]
-        keep_off += [densify(r, res) for r in routes if len(r)]
+        keep_off += [densify(r, res, box=base.box()) for r in routes if len(r)]
         ok &= base.far_from(np.vstack(keep_off), cfg.evade_gap_m)
         if not ok.any():
             return None

@@ -53,10 +53,18 @@ class WindowMap:
 
     def add_bands(self, routes, radius: float) -> None:
         """Make the cells within ``radius`` (m) of each polyline of ``routes`` obstacles."""
-        pts = [densify(r, self.grid.resolution) for r in routes if len(r)]
+        pts = [densify(r, self.grid.resolution, box=self.box()) for r in routes if len(r)]
         if pts:
             self.occupied |= ~self.far_from(np.vstack(pts), radius)
             self._map = None
+
+    def box(self) -> tuple[np.ndarray, np.ndarray]:
+        """World xy corners of a box a cell wider all round than the window: every point
+        whose cell is in the window lies within it."""
+        res = self.grid.resolution
+        h, w = self.occupied.shape
+        lo = np.array(self.origin) - res
+        return lo, lo + res * np.array([w + 2, h + 2])
 
     def far_from(self, pts: np.ndarray, radius: float) -> np.ndarray:
         """Per window cell: is it farther than ``radius`` (m) from every point (world
@@ -101,6 +109,10 @@ class WindowMap:
             s = nearest_cell(self.map, float(start[0]), float(start[1]), 0.3, free)
             if s is None:
                 return None
+        if self.map.component_of(*s) != self.map.component_of(*g):
+            # No path (the others shut the way): what the planner would find, without
+            # a distance field (a blocked route waits through several such checks).
+            return None
         cells = planner.cells(free, s, g)
         if cells is None:
             return None

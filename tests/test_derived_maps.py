@@ -324,6 +324,23 @@ def test_length_hints_cut_a_path_field_shorter_and_give_the_same_path() -> None:
     assert shorter >= 3
 
 
+def test_a_goal_next_to_a_hinted_one_is_cut_by_that_hint() -> None:
+    """A goal a few cells off a hinted one (an entry moved to a stand spot) takes its
+    hint, plus the octile gap between them; a goal farther off takes none."""
+    rng = np.random.default_rng(9)
+    free, cells = prepared_office(9)
+    goal, start = two_cells(cells, rng)
+    lengths = wf.distance_field(free, goal, RES)
+    cache = DistanceFieldCache(max_fields=4, length_hints={goal: lengths})
+    beside = (goal[0] + 2, goal[1] + 1)
+    cut = cache._first_cut(free.shape, beside, start, RES, CLEARANCE)
+    gap = wf._octile(goal, beside) * RES
+    assert cut == pytest.approx(cache.HINT_REACH * (lengths[start] + gap))
+    far = (goal[0] + cache.HINT_NEAR_CELLS + 1, goal[1])
+    octile = wf._octile(start, far) * RES * (1.0 + CLEARANCE.weight)
+    assert cache._first_cut(free.shape, far, start, RES, CLEARANCE) == pytest.approx(octile)
+
+
 def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> None:
     rng = np.random.default_rng(8)
     free, cells = prepared_office(8)

@@ -1015,6 +1015,9 @@ class DistanceFieldCache:
     """With a length hint, the first cut: this many times the hinted path length. Path
     costs (clearance cost included) on the robots' maps came to 1.03-1.41 times the
     prior map's path lengths to the entries in 30 planar runs (office_06 to office_40)."""
+    HINT_NEAR_CELLS = 12
+    """A goal without a hint of its own takes that of a hinted goal this many cells away
+    at most (plus the octile distance between them): a goal moved to a stand spot."""
 
     def __init__(
         self,
@@ -1089,12 +1092,27 @@ class DistanceFieldCache:
         self, shape, goal: Cell, start: Sequence[int], cell_size: float, clearance: ClearanceCost
     ) -> float:
         """Where a path field from ``start`` is first cut, m of cost (before the margin)."""
-        hint = self.length_hints.get(goal)
-        if hint is not None and hint.shape == shape:
-            length = float(hint[int(start[0]), int(start[1])])
+        near, extra = self._hint_near(goal)
+        if near is not None and near.shape == shape:
+            length = float(near[int(start[0]), int(start[1])]) + extra * cell_size
             if math.isfinite(length):
                 return self.HINT_REACH * length
         return self.FIRST_REACH * _octile(start, goal) * cell_size * (1.0 + clearance.weight)
+
+    def _hint_near(self, goal: Cell) -> tuple[np.ndarray | None, float]:
+        """The length hint of ``goal``, or of the hinted goal nearest it within
+        ``HINT_NEAR_CELLS`` (a goal moved off an entry to room to turn), with the octile
+        distance (cells) between the two; (None, 0) when there is none."""
+        hint = self.length_hints.get(goal)
+        if hint is not None:
+            return hint, 0.0
+        best, gap = None, math.inf
+        for cell, field in self.length_hints.items():
+            if max(abs(cell[0] - goal[0]), abs(cell[1] - goal[1])) <= self.HINT_NEAR_CELLS:
+                d = _octile(cell, goal)
+                if d < gap:
+                    best, gap = field, d
+        return best, (0.0 if best is None else gap)
 
 
 def _octile(a: Sequence[int], b: Sequence[int]) -> float:

@@ -282,6 +282,55 @@ def test_line_of_sight_matches_exact_supercover() -> None:
         assert line_of_sight(free, a, b) == segment_free(free, a, b), (a, b)
 
 
+def test_sight_lines_from_one_cell_all_at_once_match_the_exact_supercover() -> None:
+    rng = np.random.default_rng(1)
+    free = rng.random((14, 16)) > 0.2
+    for _ in range(60):
+        a = tuple(int(v) for v in rng.integers(0, [14, 16]))
+        ends = rng.integers(0, [14, 16], size=(int(rng.integers(1, 9)), 2))
+        ends[0] = a  # a segment of one cell
+        got = wf._clear_from(free, a, ends)
+        assert got.tolist() == [segment_free(free, a, tuple(e)) for e in ends]
+
+
+def _simplify_one_sight_line_at_a_time(path: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """The greedy gallop-and-bisect of ``simplify_path``, asking each sight line alone."""
+    out, i, last = [0], 0, len(path) - 1
+    while i < last:
+        if line_of_sight(free, path[i], path[last]):
+            out.append(last)
+            break
+        good, bad, step = i + 1, last, 1
+        while i + 2 * step < last:
+            if not line_of_sight(free, path[i], path[i + 2 * step]):
+                bad = i + 2 * step
+                break
+            good, step = i + 2 * step, 2 * step
+        while bad - good > 1:
+            mid = (good + bad) // 2
+            good, bad = (mid, bad) if line_of_sight(free, path[i], path[mid]) else (good, mid)
+        out.append(good)
+        i = good
+    return path[out]
+
+
+def test_simplify_gives_the_waypoints_of_asking_one_sight_line_at_a_time() -> None:
+    """Long paths round scattered obstacles: long gallops, and bisections with more and
+    fewer candidates than are checked at once."""
+    rng = np.random.default_rng(2)
+    for density in (0.0, 0.01, 0.04):
+        free = rng.random((120, 300)) > density
+        cells = np.argwhere(free)
+        for _ in range(8):
+            a, b = (tuple(cells[k]) for k in rng.integers(len(cells), size=2))
+            try:
+                path = extract_path(distance_field(free, b), a)
+            except PlanningError:
+                continue
+            simple = simplify_path(path, free)
+            np.testing.assert_array_equal(simple, _simplify_one_sight_line_at_a_time(path, free))
+
+
 def test_segment_through_a_lattice_corner_needs_both_side_cells() -> None:
     free = grid(
         """

@@ -1266,13 +1266,56 @@ def _clear(free: np.ndarray, a: Cell, b: Cell) -> bool:
     return bool(free[cells[:, 0], cells[:, 1]].all())
 
 
+def _clear_from(free: np.ndarray, a: Cell, ends: np.ndarray) -> np.ndarray:
+    """``_clear(free, a, b)`` for each cell ``b`` of ``ends`` ``(n, 2)``, all at once: the
+    supercovers of ``_segment_cells``, built for every segment together."""
+    ends = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
+    r0 = np.full(len(ends), a[0], dtype=np.int64)
+    c0 = np.full(len(ends), a[1], dtype=np.int64)
+    r1, c1 = ends[:, 0], ends[:, 1]
+    # As _segment_cells: steep segments transposed, then each run left to right.
+    steep = np.abs(r1 - r0) > np.abs(c1 - c0)
+    r0, c0 = np.where(steep, c0, r0), np.where(steep, r0, c0)
+    r1, c1 = np.where(steep, c1, r1), np.where(steep, r1, c1)
+    back = c1 < c0
+    r0, r1 = np.where(back, r1, r0), np.where(back, r0, r1)
+    c0, c1 = np.where(back, c1, c0), np.where(back, c0, c1)
+    du, dv = c1 - c0, r1 - r0
+    # One entry per (segment, column strip j), then one per cell of the strip.
+    strips = du + 1
+    seg = np.repeat(np.arange(len(ends)), strips)
+    j = c0[seg] + np.arange(seg.size) - np.repeat(np.cumsum(strips) - strips, strips)
+    c0s, c1s, r0s, dus, dvs = c0[seg], c1[seg], r0[seg], du[seg], dv[seg]
+    x_lo = np.maximum(2 * j, 2 * c0s + 1)
+    x_hi = np.minimum(2 * j + 2, 2 * c1s + 1)
+    n_lo = (2 * r0s + 1) * dus + (x_lo - 2 * c0s - 1) * dvs
+    n_hi = (2 * r0s + 1) * dus + (x_hi - 2 * c0s - 1) * dvs
+    den = np.maximum(2 * dus, 1)
+    point = dus == 0  # a == b: its own cell
+    lo = np.where(point, r0s, _ceil_div(np.minimum(n_lo, n_hi), den) - 1)
+    hi = np.where(point, r0s, np.maximum(n_lo, n_hi) // den)
+    width = hi - lo + 1
+    strip = np.repeat(np.arange(seg.size), width)
+    rows = lo[strip] + np.arange(strip.size) - np.repeat(np.cumsum(width) - width, width)
+    cols = j[strip]
+    flip = steep[seg[strip]]
+    blocked = ~free[np.where(flip, cols, rows), np.where(flip, rows, cols)]
+    return np.bincount(seg[strip], weights=blocked, minlength=len(ends)) == 0
+
+
+_BISECT_AT_ONCE = 32
+"""``simplify_path`` checks the candidates left for a bisection all at once when there
+are at most this many."""
+
+
 def simplify_path(path: np.ndarray, free: np.ndarray) -> np.ndarray:
     """Waypoints of ``path`` joined by straight segments in line of sight.
 
     Greedy: from each waypoint, the next is the farthest later path cell found by
     galloping then bisecting whose segment touches only free cells
     (``line_of_sight``). Every segment of the result is checked; the first and
-    last cells are kept.
+    last cells are kept. (The sight lines a waypoint's search may ask are checked
+    together, which gives the same waypoints.)
 
     Args:
         path: ``(K, 2)`` ``(row, col)`` cells, e.g. from ``extract_path``.
@@ -1287,32 +1330,46 @@ def simplify_path(path: np.ndarray, free: np.ndarray) -> np.ndarray:
     """
     free = _free_array(free)
     p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
-    cells = [_cell(q, free.shape, "path") for q in p]
+    off = ~np.all((p >= 0) & (p < free.shape), axis=1)
+    if off.any():
+        _cell(p[int(np.argmax(off))], free.shape, "path")  # raises OutsideMap
+    cells = [tuple(q) for q in p.tolist()]
     if len(p) <= 2:
         for a, b in zip(cells[:-1], cells[1:], strict=True):
             _check_step(free, a, b)
         return p.copy()
 
-    def visible(i: int, j: int) -> bool:
-        return _clear(free, cells[i], cells[j])
-
     out = [0]
     i, last = 0, len(p) - 1
     while i < last:
-        if visible(i, last):
+        # What this waypoint's search asks first: the last cell, the next, the gallop's.
+        ask = [last, i + 1]
+        step = 1
+        while i + 2 * step < last:
+            ask.append(i + 2 * step)
+            step *= 2
+        seen = dict(zip(ask, _clear_from(free, cells[i], p[ask]).tolist(), strict=True))
+        if seen[last]:
             out.append(last)
             break
-        _check_step(free, cells[i], cells[i + 1])
+        if not seen[i + 1]:
+            _check_step(free, cells[i], cells[i + 1])  # raises
         good, bad, step = i + 1, last, 1
         while i + 2 * step < last:
             j = i + 2 * step
-            if not visible(i, j):
+            if not seen[j]:
                 bad = j
                 break
             good, step = j, 2 * step
         while bad - good > 1:
             mid = (good + bad) // 2
-            if visible(i, mid):
+            if mid not in seen:
+                if bad - good - 1 <= _BISECT_AT_ONCE:  # every cell the bisection may ask
+                    between = _clear_from(free, cells[i], p[good + 1 : bad]).tolist()
+                    seen.update(zip(range(good + 1, bad), between, strict=True))
+                else:
+                    seen[mid] = _clear(free, cells[i], cells[mid])
+            if seen[mid]:
                 good = mid
             else:
                 bad = mid

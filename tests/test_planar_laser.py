@@ -162,3 +162,26 @@ def test_a_laser_far_from_every_thing_skips_them_and_scans_as_a_fresh_one() -> N
     assert Looks.passes == 1
     skipped.poll(0.2, Pose(1.0, 1.5, 0.0))  # 0.7 m from where it looked: looks again
     assert Looks.passes == 2 and skipped.beams_cast > 0
+
+
+def test_the_beams_towards_an_arc_are_those_every_beam_s_own_angle_gives() -> None:
+    """The fan's beams within ``limit`` of a direction, found from the arc's ends, are
+    the beams whose own wrapped angle passes: arcs of every width and direction, ends
+    on a beam's angle and a rounding off it, fans of several sizes."""
+    rng = np.random.default_rng(7)
+    for beams, fov in ((181, math.pi), (181, math.radians(240)), (361, 6.27), (7, 1.0)):
+        laser = PlanarLaser(
+            RayGrid(np.zeros((2, 2), bool), (0.0, 0.0), RES),
+            [],
+            [],
+            LaserConfig(beams=beams, fov_rad=fov),
+            reach_m=5.0,
+        )
+        for _ in range(3000):
+            centre = float(rng.uniform(-12.0, 12.0))
+            on_a_beam = abs(laser.fan[rng.integers(beams)] - centre) + rng.uniform(-1e-12, 1e-12)
+            limit = float(rng.choice([rng.uniform(0.0, 0.5), rng.uniform(0.0, 3.3), on_a_beam]))
+            off = np.abs((laser.fan - centre + math.pi) % (2.0 * math.pi) - math.pi)
+            spans = laser._fan_span(centre, limit)
+            got = sorted({j for lo, hi in spans for j in range(lo, hi + 1)})
+            assert got == np.flatnonzero(off <= limit).tolist(), (beams, centre, limit)

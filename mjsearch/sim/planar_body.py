@@ -152,6 +152,7 @@ class PlanarLaser:
         self.config = config
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad
+        self._fan = self.fan.tolist()
         # A thing's cells on the true map reach up to a cell's diagonal past its radius
         # (every cell its outline overlaps is occupied).
         self._slop = math.sqrt(2.0) * truth.resolution
@@ -263,9 +264,49 @@ class PlanarLaser:
         centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
         ratio = np.minimum(reach / np.maximum(d, 1e-9), 1.0)
         half = np.where(d > reach, np.arcsin(ratio), math.pi)
-        off = (self.fan[None, :] - centre[:, None] + math.pi) % (2.0 * math.pi) - math.pi
-        beams = np.flatnonzero(np.any(np.abs(off) <= half[:, None] + _ANGLE_EPS, axis=0))
-        return beams, extent
+        spans = [
+            self._fan_span(c, h + _ANGLE_EPS)
+            for c, h in zip(centre.tolist(), half.tolist(), strict=True)
+        ]
+        spans = [span for copies in spans for span in copies]
+        if len(spans) == 1:
+            return np.arange(spans[0][0], spans[0][1] + 1), extent
+        beams = {j for lo, hi in spans for j in range(lo, hi + 1)}
+        return np.array(sorted(beams), dtype=int), extent
+
+    def _fan_span(self, centre: float, limit: float) -> list[tuple[int, int]]:
+        """The fan's beams ``j`` with ``|wrap(fan[j] − centre)| ≤ limit`` (rad), as
+        ``(first, last)`` spans, one per copy of the arc (whole turns apart) it meets.
+
+        A span's inner beams at once; those within a hundredth of a beam step of its
+        ends by that test itself: elsewhere the test's answer is clear by far more than
+        any rounding (the fan is evenly spaced, and ``|wrap(·)|`` has no jump)."""
+        n, fan = len(self._fan), self._fan
+        if limit >= math.pi or n < 2:
+            inside = [j for j in range(n) if _fan_off(fan[j], centre) <= limit]
+            return [(inside[0], inside[-1])] if inside else []
+        spacing, two_pi = (fan[-1] - fan[0]) / (n - 1), 2.0 * math.pi
+        spans = []
+        for k in range(
+            math.floor((fan[0] - centre - limit) / two_pi) - 1,
+            math.ceil((fan[-1] - centre + limit) / two_pi) + 2,
+        ):
+            a = (centre - limit + k * two_pi - fan[0]) / spacing
+            b = (centre + limit + k * two_pi - fan[0]) / spacing
+            if b < -1.0 or a > n:
+                continue
+            inner = (max(math.ceil(a + 0.01), 0), min(math.floor(b - 0.01), n - 1))
+            near_ends = {
+                j
+                for e in (a, b)
+                for j in range(max(math.ceil(e - 0.01), 0), min(math.floor(e + 0.01), n - 1) + 1)
+            }
+            inside = [j for j in near_ends if _fan_off(fan[j], centre) <= limit]
+            if inner[0] <= inner[1]:
+                inside += inner
+            if inside:
+                spans.append((min(inside), max(inside)))
+        return spans
 
     def _may_face(self, dx: float, dy: float, r: float, yaw: float) -> bool:
         """Whether a beam may point at the thing of radius ``r`` at ``(dx, dy)`` from the
@@ -277,6 +318,11 @@ class PlanarLaser:
         off = (math.atan2(dy, dx) - yaw + math.pi) % (2.0 * math.pi) - math.pi
         half = math.asin(min(reach / d, 1.0))
         return abs(off) - 0.5 * self.config.fov_rad <= half + _ANGLE_EPS + 1e-6
+
+
+def _fan_off(beam: float, centre: float) -> float:
+    """``|beam − centre|`` wrapped to [0, π] (rad), as NumPy's array form gives it."""
+    return abs((beam - centre + math.pi) % (2.0 * math.pi) - math.pi)
 
 
 def _no_beams(t: float, max_range: float) -> Scan:

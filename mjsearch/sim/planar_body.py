@@ -258,17 +258,15 @@ class PlanarLaser:
             near = [i for i in near if not self._settled[i]]
         if not near:
             return np.zeros(0, dtype=int), extent
-        rel = self.unknown[near, :2] - origin
-        d = np.hypot(rel[:, 0], rel[:, 1])
-        reach = self.unknown[near, 2] + self._slop  # how far its cells reach from its centre
-        centre = np.arctan2(rel[:, 1], rel[:, 0]) - yaw
-        ratio = np.minimum(reach / np.maximum(d, 1e-9), 1.0)
-        half = np.where(d > reach, np.arcsin(ratio), math.pi)
-        spans = [
-            self._fan_span(c, h + _ANGLE_EPS)
-            for c, h in zip(centre.tolist(), half.tolist(), strict=True)
-        ]
-        spans = [span for copies in spans for span in copies]
+        spans = []
+        for i in near:  # NumPy's own functions, one thing at a time (a few at most)
+            x, y, r = self._things[i]
+            dx, dy = x - ox, y - oy
+            d = float(np.hypot(dx, dy))
+            reach = r + self._slop  # how far its cells reach from its centre
+            centre = float(np.arctan2(dy, dx)) - yaw
+            half = float(np.arcsin(min(reach / max(d, 1e-9), 1.0))) if d > reach else math.pi
+            spans += self._fan_span(centre, half + _ANGLE_EPS)
         if len(spans) == 1:
             return np.arange(spans[0][0], spans[0][1] + 1), extent
         beams = {j for lo, hi in spans for j in range(lo, hi + 1)}

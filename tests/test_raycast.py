@@ -82,3 +82,23 @@ def test_clear_is_every_sample_short_of_the_end_whatever_the_stride(monkeypatch,
         np.testing.assert_array_equal(got, reference_clear(grid, start, ends))
         blocked += int((~got).sum())
     assert 0 < blocked < 200  # both answers occur
+
+
+def test_rays_well_inside_the_grid_skip_no_sample() -> None:
+    """Rays whose every sample is on the grid (``holds``: the cells need no clamping)
+    give the reference's ranges and sight lines; near the edge ``holds`` says no."""
+    rng = np.random.default_rng(2)
+    occupied = rng.random((200, 220)) < 0.02
+    grid = RayGrid(occupied, (-1.0, 0.5), 0.05)  # x in [-1, 10], y in [0.5, 10.5]
+    assert not grid.holds(-0.5, 5.0, 1.0) and not grid.holds(5.0, 10.3, 0.2)
+    assert not grid.holds(5.0, 5.0, 5.0) and grid.holds(5.0, 5.0, 4.0)
+    for _ in range(40):
+        start = np.array([rng.uniform(1.5, 7.5), rng.uniform(3.0, 8.0)])
+        assert grid.holds(*start, 1.5)
+        angles = rng.uniform(-math.pi, math.pi) + np.linspace(-0.4, 0.4, int(rng.integers(1, 30)))
+        got = grid.ranges(start, angles, 1.4)
+        want = reference_ranges(grid, start, angles, 1.4)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+        assert np.array_equal(np.isinf(got), np.isinf(want))
+        ends = start + rng.uniform(-1.0, 1.0, size=(int(rng.integers(1, 12)), 2))
+        np.testing.assert_array_equal(grid.clear(start, ends), reference_clear(grid, start, ends))

@@ -54,9 +54,11 @@ class RayGrid:
             return self.occupied_at(xy[None])[0]
         return self.occupied_at_coords(xy[..., 0], xy[..., 1])
 
-    def occupied_at_coords(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    def occupied_at_coords(self, x: np.ndarray, y: np.ndarray, on_grid: bool = False) -> np.ndarray:
         """:meth:`occupied_at` for points given as their ``x`` and ``y`` (m, two arrays
-        of one shape; faster: a trailing axis of two costs NumPy a loop per point)."""
+        of one shape; faster: a trailing axis of two costs NumPy a loop per point).
+        ``on_grid``: the caller knows every point is on the grid (:meth:`holds`), so
+        the cells need no clamping onto the padding."""
         rows, cols = self._cells.shape
         col = x - self.origin[0]
         col /= self.resolution
@@ -65,15 +67,29 @@ class RayGrid:
         # Cell + 1 (the padding), clamped onto the padding: row · cols + col, flat.
         c = np.floor(col, out=col).astype(np.intp)
         c += 1
-        np.maximum(c, 0, out=c)
-        np.minimum(c, cols - 1, out=c)
         r = np.floor(row, out=row).astype(np.intp)
         r += 1
-        np.maximum(r, 0, out=r)
-        np.minimum(r, rows - 1, out=r)
+        if not on_grid:
+            np.maximum(c, 0, out=c)
+            np.minimum(c, cols - 1, out=c)
+            np.maximum(r, 0, out=r)
+            np.minimum(r, rows - 1, out=r)
         r *= cols
         r += c
         return self._flat.take(r)
+
+    def holds(self, x: float, y: float, radius: float) -> bool:
+        """Whether every point within ``radius`` (m) of ``(x, y)`` is on the grid, a
+        cell's margin to spare (rounding in the points' sums moves none off it)."""
+        rows, cols = self.cells.shape
+        margin = radius + self.resolution
+        x0, y0 = self.origin
+        return (
+            x - margin >= x0
+            and y - margin >= y0
+            and x + margin <= x0 + cols * self.resolution
+            and y + margin <= y0 + rows * self.resolution
+        )
 
     def ranges(self, start: np.ndarray, angles: np.ndarray, max_range: float) -> np.ndarray:
         """Distance (m) from ``start`` (xy) along each of ``angles`` (rad, world) to the
@@ -89,9 +105,10 @@ class RayGrid:
         x0, y0 = (float(v) for v in np.asarray(start, float).reshape(2))
         out = np.full(len(angles), np.inf)
         going = np.arange(len(angles))  # the rays that have not hit yet
+        on_grid = self.holds(x0, y0, float(t[-1]))
         for lo in range(0, len(t), self.CHUNK):
             tt = t[None, lo : lo + self.CHUNK]
-            hit = self.occupied_at_coords(x0 + cos * tt, y0 + sin * tt)
+            hit = self.occupied_at_coords(x0 + cos * tt, y0 + sin * tt, on_grid)
             first = np.argmax(hit, axis=1)
             ended = hit[np.arange(len(going)), first]
             out[going[ended]] = tt[0, first[ended]] - 0.5 * self.step
@@ -114,12 +131,13 @@ class RayGrid:
         n = max(int(np.ceil(length.max() / self.step)), 1)
         frac = (np.arange(n) + 0.5) / n  # n samples per segment, spaced ≤ half a cell
         end = length - self.step  # samples past this are in the end's own cell
+        on_grid = self.holds(x0, y0, float(length.max()))
 
         # Every CLEAR_STRIDE-th sample first: most sight lines cross a wall that those
         # already meet; only the rest take every sample.
         def blocked_at(f, vx, vy, length, end):  # an occupied sample at fractions f
             f = f[None, :]
-            hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f)
+            hit = self.occupied_at_coords(x0 + vx * f, y0 + vy * f, on_grid)
             hit &= f * length <= end
             return hit.any(axis=1)
 

@@ -1222,37 +1222,6 @@ def _ceil_div(a: np.ndarray, b: int) -> np.ndarray:
     return -((-a) // b)
 
 
-def _segment_cells(a: Cell, b: Cell) -> np.ndarray:
-    """Every cell whose closed square the segment between the centres of ``a`` and
-    ``b`` touches (a supercover; a segment through a lattice corner takes all four
-    cells around it, matching the no-corner-cutting rule). ``(n, 2)`` int."""
-    (r0, c0), (r1, c1) = a, b
-    transpose = abs(r1 - r0) > abs(c1 - c0)
-    if transpose:
-        r0, c0, r1, c1 = c0, r0, c1, r1
-    if c1 < c0:
-        r0, c0, r1, c1 = r1, c1, r0, c0
-    du, dv = c1 - c0, r1 - r0
-    if du == 0:
-        cells = np.array([[r0, c0]])
-    else:
-        # Column strip j spans x in [j, j + 1]; the segment runs from x = c0 + 1/2 to
-        # c1 + 1/2. In doubled coordinates: v(X) = ((2 r0 + 1) du + (X − 2 c0 − 1) dv) / (2 du).
-        j = np.arange(c0, c1 + 1)
-        x_lo = np.maximum(2 * j, 2 * c0 + 1)
-        x_hi = np.minimum(2 * j + 2, 2 * c1 + 1)
-        n_lo = (2 * r0 + 1) * du + (x_lo - 2 * c0 - 1) * dv
-        n_hi = (2 * r0 + 1) * du + (x_hi - 2 * c0 - 1) * dv
-        lo = _ceil_div(np.minimum(n_lo, n_hi), 2 * du) - 1
-        hi = np.maximum(n_lo, n_hi) // (2 * du)
-        width = int((hi - lo).max()) + 1
-        rows = lo[:, None] + np.arange(width)[None, :]
-        keep = rows <= hi[:, None]
-        cols = np.broadcast_to(j[:, None], rows.shape)
-        cells = np.stack([rows[keep], cols[keep]], axis=1)
-    return cells[:, ::-1] if transpose else cells
-
-
 def line_of_sight(free: np.ndarray, a: Sequence[int], b: Sequence[int]) -> bool:
     """Whether the straight segment between the centres of cells ``a`` and ``b``
     touches only free cells (closed squares; ``(row, col)`` cells in the map)."""
@@ -1262,18 +1231,21 @@ def line_of_sight(free: np.ndarray, a: Sequence[int], b: Sequence[int]) -> bool:
 
 def _clear(free: np.ndarray, a: Cell, b: Cell) -> bool:
     """Whether every cell the segment between cells ``a`` and ``b`` touches is free."""
-    cells = _segment_cells(a, b)
-    return bool(free[cells[:, 0], cells[:, 1]].all())
+    return bool(_clear_from(free, a, np.array([b]))[0])
 
 
 def _clear_from(free: np.ndarray, a: Cell, ends: np.ndarray) -> np.ndarray:
-    """``_clear(free, a, b)`` for each cell ``b`` of ``ends`` ``(n, 2)``, all at once: the
-    supercovers of ``_segment_cells``, built for every segment together."""
+    """Per cell ``b`` of ``ends`` ``(n, 2)``: whether every cell the segment between the
+    centres of ``a`` and ``b`` touches is free, all segments at once.
+
+    The cells touched are a supercover: every cell whose closed square the segment
+    touches (a segment through a lattice corner takes all four cells around it,
+    matching the no-corner-cutting rule)."""
     ends = np.asarray(ends, dtype=np.int64).reshape(-1, 2)
     r0 = np.full(len(ends), a[0], dtype=np.int64)
     c0 = np.full(len(ends), a[1], dtype=np.int64)
     r1, c1 = ends[:, 0], ends[:, 1]
-    # As _segment_cells: steep segments transposed, then each run left to right.
+    # Steep segments transposed, then each run left to right.
     steep = np.abs(r1 - r0) > np.abs(c1 - c0)
     r0, c0 = np.where(steep, c0, r0), np.where(steep, r0, c0)
     r1, c1 = np.where(steep, c1, r1), np.where(steep, r1, c1)
@@ -1281,7 +1253,9 @@ def _clear_from(free: np.ndarray, a: Cell, ends: np.ndarray) -> np.ndarray:
     r0, r1 = np.where(back, r1, r0), np.where(back, r0, r1)
     c0, c1 = np.where(back, c1, c0), np.where(back, c0, c1)
     du, dv = c1 - c0, r1 - r0
-    # One entry per (segment, column strip j), then one per cell of the strip.
+    # One entry per (segment, column strip j), then one per cell of the strip. Strip j
+    # spans x in [j, j + 1]; the segment runs from x = c0 + 1/2 to c1 + 1/2. In doubled
+    # coordinates: v(X) = ((2 r0 + 1) du + (X − 2 c0 − 1) dv) / (2 du).
     strips = du + 1
     seg = np.repeat(np.arange(len(ends)), strips)
     j = c0[seg] + np.arange(seg.size) - np.repeat(np.cumsum(strips) - strips, strips)

@@ -280,9 +280,10 @@ class PlanarLaser:
         ends by that test itself: elsewhere the test's answer is clear by far more than
         any rounding (the fan is evenly spaced, and ``|wrap(·)|`` has no jump)."""
         n, fan = len(self._fan), self._fan
-        if limit >= math.pi or n < 2:
-            inside = [j for j in range(n) if _fan_off(fan[j], centre) <= limit]
-            return [(inside[0], inside[-1])] if inside else []
+        if limit >= math.pi:  # every beam: |wrap(·)| ≤ π
+            return [(0, n - 1)] if n else []
+        if n < 2:
+            return [(0, 0)] if n and abs(_wrap(fan[0] - centre)) <= limit else []
         spacing, two_pi = (fan[-1] - fan[0]) / (n - 1), 2.0 * math.pi
         spans = []
         for k in range(
@@ -299,7 +300,7 @@ class PlanarLaser:
                 for e in (a, b)
                 for j in range(max(math.ceil(e - 0.01), 0), min(math.floor(e + 0.01), n - 1) + 1)
             }
-            inside = [j for j in near_ends if _fan_off(fan[j], centre) <= limit]
+            inside = [j for j in near_ends if abs(_wrap(fan[j] - centre)) <= limit]
             if inner[0] <= inner[1]:
                 inside += inner
             if inside:
@@ -313,14 +314,9 @@ class PlanarLaser:
         d, reach = math.hypot(dx, dy), r + self._slop
         if d <= reach:
             return True
-        off = (math.atan2(dy, dx) - yaw + math.pi) % (2.0 * math.pi) - math.pi
+        off = _wrap(math.atan2(dy, dx) - yaw)
         half = math.asin(min(reach / d, 1.0))
         return abs(off) - 0.5 * self.config.fov_rad <= half + _ANGLE_EPS + 1e-6
-
-
-def _fan_off(beam: float, centre: float) -> float:
-    """``|beam − centre|`` wrapped to [0, π] (rad), as NumPy's array form gives it."""
-    return abs((beam - centre + math.pi) % (2.0 * math.pi) - math.pi)
 
 
 def _no_beams(t: float, max_range: float) -> Scan:

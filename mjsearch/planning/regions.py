@@ -39,6 +39,7 @@ import numpy as np
 from scipy import ndimage
 
 from mjsearch.planning.grid import Box, GridMap
+from mjsearch.planning.portable_math import atan2, ray_index_table
 from mjsearch.planning.wavefront import distance_field
 
 TWO_PI = 2.0 * np.pi
@@ -65,7 +66,7 @@ class ViewModel:
         turn_rate_radps: nominal turn rate.
     """
 
-    hfov_rad: float = 2.0 * np.arctan(np.tan(np.radians(22.5)) * 4.0 / 3.0)
+    hfov_rad: float = 2.0 * math.atan(math.tan(math.radians(22.5)) * 4.0 / 3.0)
     min_range_m: float = 0.6
     max_range_m: float = 5.0
     coverage: float = 0.97
@@ -162,8 +163,9 @@ def _seen_mask(targets_rc, cell, angles, reach, min_cells, max_cells) -> np.ndar
     d_row = targets_rc[:, 0] - cell[0]
     d_col = targets_rc[:, 1] - cell[1]
     dist = np.hypot(d_row, d_col)
-    bearing = np.mod(np.arctan2(d_row, d_col), TWO_PI)
-    ray = np.round(bearing / (TWO_PI / len(angles))).astype(int) % len(angles)
+    n = int(np.ceil(max_cells))  # offsets beyond it fail the range test anyway
+    table = ray_index_table(len(angles), n)
+    ray = table[np.clip(d_row, -n, n) + n, np.clip(d_col, -n, n) + n]
     return (dist >= min_cells) & (dist <= max_cells) & (dist <= reach[ray])
 
 
@@ -223,13 +225,13 @@ def plan_coverage(
         cell = candidates[k]
         new = seen_by[k] & newly_unseen
         newly_unseen &= ~seen_by[k]
-        bearings = np.arctan2(targets[new, 0] - cell[0], targets[new, 1] - cell[1])
+        bearings = atan2(targets[new, 0] - cell[0], targets[new, 1] - cell[1])
         start, arc = _arc(bearings) if len(bearings) else (0.0, 0.0)
         sweep = max(arc - view.hfov_rad, 0.0)
         heading_start = start + min(view.hfov_rad, arc) / 2
         length += _sub_path_length(grid, position, cell, reachable)
         moves = bool((cell != position).any())
-        travel_heading = float(np.arctan2(cell[0] - position[0], cell[1] - position[1]))
+        travel_heading = math.atan2(cell[0] - position[0], cell[1] - position[1])
         if moves and heading is not None:
             turning += abs(_wrap(travel_heading - heading))  # face the next viewpoint
         if moves or heading is not None:

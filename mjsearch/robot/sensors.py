@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from mjsearch.planning.portable_math import atan2
 from mjsearch.robot.model import BASE_BODY, LASER_FOV_RAD, LASER_RANGE_M, LASER_SITE, SONAR_SITES
 
 _NGROUP = 6  # mjNGROUP
@@ -253,7 +254,7 @@ class RangeSensors:
             far = np.where((dist < 0) | (geomid < 0), np.inf, dist).reshape(m, k)
             pick = np.arange(m) * k + np.argmin(far, axis=1)
             origins, dirs, dist, geomid = origins[pick], dirs[pick], dist[pick], geomid[pick]
-        bearings = np.arctan2(dirs[:, 1], dirs[:, 0])
+        bearings = atan2(dirs[:, 1], dirs[:, 0])
         return self._scan(data.time, origins, dirs, bearings, dist, geomid, cfg.range_m)
 
     def _check_kinematics(self, data: mujoco.MjData) -> None:

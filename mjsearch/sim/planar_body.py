@@ -259,13 +259,13 @@ class PlanarLaser:
         if not near:
             return np.zeros(0, dtype=int), extent
         spans = []
-        for i in near:  # NumPy's own functions, one thing at a time (a few at most)
+        for i in near:  # one thing at a time (a few at most); the C library's angles
             x, y, r = self._things[i]
             dx, dy = x - ox, y - oy
             d = float(np.hypot(dx, dy))
             reach = r + self._slop  # how far its cells reach from its centre
-            centre = float(np.arctan2(dy, dx)) - yaw
-            half = float(np.arcsin(min(reach / max(d, 1e-9), 1.0))) if d > reach else math.pi
+            centre = math.atan2(dy, dx) - yaw
+            half = math.asin(min(reach / max(d, 1e-9), 1.0)) if d > reach else math.pi
             spans += self._fan_span(centre, half + _ANGLE_EPS)
         if len(spans) == 1:
             return np.arange(spans[0][0], spans[0][1] + 1), extent

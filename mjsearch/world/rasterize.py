@@ -11,6 +11,7 @@ than a cell are never lost.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 
 import mujoco
@@ -59,7 +60,7 @@ def geom_footprint(
     if vertical and model.geom_type[g] in _ROUND:
         return ("disc", centre[0], centre[1], half[0])
     if vertical:
-        yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
+        yaw = math.atan2(rot[1, 0], rot[0, 0])  # the C library's on every CPU
         return ("rect", centre[0], centre[1], half[0], half[1], yaw)
     world_half = np.abs(rot) @ half
     return ("rect", centre[0], centre[1], world_half[0], world_half[1], 0.0)

@@ -1,5 +1,6 @@
 """Angles that feed a result come from the C library, so a seed gives the same result
-on every x86-64 CPU (NumPy's AVX-512 routines differ by an ulp: portable_math.py)."""
+on x86-64 CPUs with and without AVX-512 (NumPy's AVX-512 routines differ by an ulp:
+portable_math.py)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Angles with the same bits on every x86-64 CPU.
+"""Angles with the same bits on x86-64 CPUs with and without AVX-512.
 
 NumPy built with AVX-512 dispatch computes ``arctan2``, ``arcsin``, ``exp``, ``log``,
 ``power`` and a few more with vectorised routines (SVML) that differ from the C

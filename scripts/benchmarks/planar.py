@@ -9,17 +9,27 @@ run in this one process, scaled to 35 seeds and divided by two cores (worlds pre
 once per worker, as the batch does; the preparation is counted). The estimate runs
 high: seeds 0-1 hold the slowest office_25 runs. ``python scripts/bench.py
 planar_sweep`` runs the whole sweep on two workers instead (about 10 minutes).
+
+The machine's speed moves by a third within an hour, so each strategy's figure comes
+with a gauge measured just before its runs: one whole path field on office_25's prior
+map (SciPy's Dijkstra over the move graph with the route planner's clearance cost, the
+largest single kind of work in a planar run), median of five. A run's wall time in
+gauge fields is about the same on a fast and a slow phase of the machine, so it is the
+figure to compare between sessions.
 """
 
 from __future__ import annotations
 
+import statistics
 import time
 
 from benchmarks import row
 from mjsearch.planning.strategies import StrategyConfig
+from mjsearch.planning.wavefront import distance_field
+from mjsearch.robot.nav_config import NavigatorConfig
 from mjsearch.sim.config import RunConfig
 from mjsearch.sim.planar import PlanarEpisode
-from mjsearch.sim.search_world import prepare
+from mjsearch.sim.search_world import SearchWorld, prepare
 from mjsearch.world.semantics import load_world
 
 FIG5_2_WORLDS = (
@@ -43,20 +53,49 @@ def _episode_rtf(world: str, name: str, seed: int) -> tuple[float, float]:
     return episode.time / wall, wall
 
 
+def _gauge_s(search: SearchWorld, repeats: int = 5) -> float:
+    """Median wall time (s) of one whole path field on ``search``'s prior map, from
+    its first region entry (its graph and weights built beforehand)."""
+    grid = search.grid
+    goal = grid.world_to_cell(*search.tables.plans[0].entry)
+    clearance = NavigatorConfig().path_clearance
+    distance_field(grid.free, goal, grid.resolution, clearance)  # builds graph and weights
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        distance_field(grid.free, goal, grid.resolution, clearance)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
 def run(quick: bool) -> list[dict]:
-    prepare(load_world("office_25"), n_robots=2)
+    search = prepare(load_world("office_25"), n_robots=2)
     rows = []
+    gauges = []
     for name in ("RS", "PB", "DPE"):
-        rtf = [_episode_rtf("office_25", name, seed)[0] for seed in range(1 if quick else 3)]
+        gauge = _gauge_s(search)
+        gauges.append(gauge)
+        runs = [_episode_rtf("office_25", name, seed) for seed in range(1 if quick else 3)]
+        rtf, wall = min(runs)
         rows.append(
             row(
                 f"planar office_25 {name}: sim time / wall time",
-                min(rtf),
+                rtf,
                 "x",
                 ">= 200",
-                f"slowest of seeds 0-{len(rtf) - 1}; one core",
+                f"slowest of seeds 0-{len(runs) - 1}; one core; its wall time "
+                f"{wall / gauge:.0f} gauge fields of {gauge * 1e3:.1f} ms",
             )
         )
+    rows.append(
+        row(
+            "gauge: one whole office_25 path field (SciPy Dijkstra)",
+            statistics.median(gauges) * 1e3,
+            "ms",
+            None,
+            "median of the three gauges (" + " / ".join(f"{g * 1e3:.1f}" for g in gauges) + " ms)",
+        )
+    )
     seeds = 1 if quick else 2
     start = time.perf_counter()
     for world in FIG5_2_WORLDS:

@@ -23,7 +23,7 @@ from __future__ import annotations
 import statistics
 import time
 
-from benchmarks import row
+from benchmarks import median_us, row
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.planning.wavefront import distance_field
 from mjsearch.robot.nav_config import NavigatorConfig
@@ -60,12 +60,10 @@ def _gauge_s(search: SearchWorld, repeats: int = 5) -> float:
     goal = grid.world_to_cell(*search.tables.plans[0].entry)
     clearance = NavigatorConfig().path_clearance
     distance_field(grid.free, goal, grid.resolution, clearance)  # builds graph and weights
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        distance_field(grid.free, goal, grid.resolution, clearance)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return (
+        median_us(lambda _: distance_field(grid.free, goal, grid.resolution, clearance), 1, repeats)
+        / 1e6
+    )
 
 
 def run(quick: bool) -> list[dict]:

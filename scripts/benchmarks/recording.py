@@ -18,14 +18,13 @@ import statistics
 import sys
 import tempfile
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import cv2
 import imageio_ffmpeg
 import numpy as np
 
-from benchmarks import row
+from benchmarks import median_us, row
 from mjsearch.record.mcap_recorder import CameraSpec, Recorder
 from mjsearch.record.video import VideoWriter, render_video
 
@@ -47,16 +46,6 @@ def _image(rng: np.random.Generator) -> np.ndarray:
     img[90:150, 140:180] = (210, 30, 30)
     img += rng.normal(0, 4, img.shape)
     return np.clip(img, 0, 255).astype(np.uint8)
-
-
-def _median_us(fn: Callable[[int], None], n: int, rounds: int) -> float:
-    times = []
-    for r in range(rounds):
-        t0 = time.perf_counter()
-        for i in range(n):
-            fn(r * n + i)
-        times.append((time.perf_counter() - t0) / n)
-    return statistics.median(times) * 1e6
 
 
 def run(quick: bool) -> list[dict]:
@@ -87,11 +76,11 @@ def run(quick: bool) -> list[dict]:
 
             bare_t, rec_t, tf_t, scan_t, map_t = [], [], [], [], []
             for _ in range(rounds):  # interleaved so a load spike hits every figure
-                bare_t.append(_median_us(lambda i: cv2.imencode(".jpg", bgr, QUALITY), n, 1))
-                rec_t.append(_median_us(lambda i: rec.log_camera(tick(i), i % N, rgb, boxes), n, 1))
-                tf_t.append(_median_us(lambda i: rec.log_tf(tick(i), pos, quat), n, 1))
+                bare_t.append(median_us(lambda i: cv2.imencode(".jpg", bgr, QUALITY), n, 1))
+                rec_t.append(median_us(lambda i: rec.log_camera(tick(i), i % N, rgb, boxes), n, 1))
+                tf_t.append(median_us(lambda i: rec.log_tf(tick(i), pos, quat), n, 1))
                 scan_t.append(
-                    _median_us(
+                    median_us(
                         lambda i: rec.log_scan(
                             tick(i), i % N, ranges, start_angle=-1.57, end_angle=1.57
                         ),
@@ -99,7 +88,7 @@ def run(quick: bool) -> list[dict]:
                         1,
                     )  # fmt: skip
                 )
-                map_t.append(_median_us(lambda i: rec.log_map(tick(i), p), max(n // 10, 5), 1))
+                map_t.append(median_us(lambda i: rec.log_map(tick(i), p), max(n // 10, 5), 1))
         bare, per_frame = statistics.median(bare_t), statistics.median(rec_t)
         rows.append(row("bare cv2.imencode 320x240 JPEG q85", bare, "us", None))
         rows.append(row("recorder per camera frame (jpeg + 3 msgs)", per_frame, "us", "<= 3000",

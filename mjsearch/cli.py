@@ -310,11 +310,18 @@ def _run(args: argparse.Namespace) -> int:
     live = _live_view(args, config)
     _warn(load_world(config.world).lookalike_warnings())
     out = args.out or _default_out(config)
-    if config.sim in ("graph", "planar"):
+    if config.sim == "graph":
         result = _run_fast_interruptible(config)
         path = write_result(result, out)
         print(summary_line(result))
         print(f"wrote {path}")
+        return 130 if result["outcome"] == "interrupted" else 0
+    if config.sim == "planar":
+        result = _run_fast_interruptible(config, out, live)
+        write_result(result, out)
+        print(summary_line(result))
+        files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
+        print(f"wrote {out}/ ({files})")
         return 130 if result["outcome"] == "interrupted" else 0
     from mjsearch.gl import check_gl
 
@@ -335,15 +342,20 @@ def _run_full(config, out: Path, live) -> dict:
         return run_full(config, out, progress=True)
     from mjsearch.record.live import LiveServerError
 
+    _announce(live)
+    try:
+        return run_full(config, out, progress=True, live=live)
+    except LiveServerError as exc:
+        raise UserError(str(exc)) from None
+
+
+def _announce(live) -> None:
+    """Where and how fast ``live`` serves the run, on stderr."""
     print(
         f"mjsearch: live view at {live.url} once the run has started, {live.speed:g}x real "
         "time (Foxglove: Open connection → Foxglove WebSocket)",
         file=sys.stderr,
     )
-    try:
-        return run_full(config, out, progress=True, live=live)
-    except LiveServerError as exc:
-        raise UserError(str(exc)) from None
 
 
 _LIVE_OPTIONS = ("live_port", "live_speed", "live_host")
@@ -363,8 +375,10 @@ def _live_view(args: argparse.Namespace, config):
         if given:
             raise UserError(f"--{given[0].replace('_', '-')} needs --live")
         return None
-    if config.sim != "full":
-        raise UserError("--live serves a full run; the graph simulator has nothing to show")
+    if config.sim == "graph":
+        raise UserError(
+            "--live serves a full or planar run; the graph simulator has nothing to show"
+        )
     if not config.record:
         raise UserError("--live serves the recording as it is written; drop --no-record")
     from mjsearch.record import live as live_view
@@ -383,21 +397,36 @@ def _live_view(args: argparse.Namespace, config):
     return live
 
 
-def _run_fast_interruptible(config) -> dict:
-    """``run_graph`` or ``run_planar``; Ctrl-C or SIGTERM gives an ``interrupted`` result
-    with its stage."""
+def _run_fast_interruptible(config, out: Path | None = None, live=None) -> dict:
+    """``run_graph``, or ``run_planar`` with its outputs in ``out`` (served with
+    ``live``); Ctrl-C or SIGTERM gives an ``interrupted`` result with its stage, and a
+    live server that cannot start (its port taken since :func:`_live_view` checked it)
+    is a ``UserError``."""
+    import functools
+
     from mjsearch.signals import StopRequest
     from mjsearch.sim.result import Startup, interrupted_result
 
     if config.sim == "planar":
-        from mjsearch.sim.planar import run_planar as run
+        from mjsearch.sim.planar import run_planar
+
+        run = functools.partial(run_planar, out_dir=out, live=live)
+        if live is not None:
+            _announce(live)
     else:
         from mjsearch.sim.runner import run_graph as run
 
+    served: tuple[type[Exception], ...] = ()  # a live server's start-up failure
+    if live is not None:
+        from mjsearch.record.live import LiveServerError
+
+        served = (LiveServerError,)
     start, startup = time.perf_counter(), Startup()
     try:
         with StopRequest(interrupting=True):
             return run(config, startup)
+    except served as exc:
+        raise UserError(str(exc)) from None
     except KeyboardInterrupt:
         return interrupted_result(
             config=config,
@@ -493,7 +522,7 @@ def _video(args: argparse.Namespace) -> int:
     from mjsearch.record.video import render_video
 
     if not args.mcap.is_file():
-        raise UserError(f"{args.mcap}: no such file; give the run.mcap of a full run")
+        raise UserError(f"{args.mcap}: no such file; give the run.mcap of a full or planar run")
     try:
         metadata = read_metadata(args.mcap)
     except Exception:  # mcap raises many types for a file that is not MCAP
@@ -729,7 +758,9 @@ def _add_full_run_options(run, d) -> None:
         type=non_negative_int,
         help=f"boxes placed at random, unknown to the robots' map (default {d.obstacles})",
     )
-    full = run.add_argument_group("full run outputs (--sim full)")
+    full = run.add_argument_group(
+        "outputs (--sim full; --video, --video-speed and --record on planar too)"
+    )
     full.add_argument(
         "--video",
         action=argparse.BooleanOptionalAction,
@@ -757,7 +788,9 @@ def _add_full_run_options(run, d) -> None:
         help="draw no camera frame whose view meets no target-like surface, while "
         "nothing records frames (default on; same result either way)",
     )
-    live = run.add_argument_group("live view (--sim full, recording on; not in the config)")
+    live = run.add_argument_group(
+        "live view (--sim full and planar, recording on; not in the config)"
+    )
     live.add_argument(
         "--live",
         action="store_true",
@@ -846,7 +879,7 @@ def _add_experiment_commands(sub) -> None:
 def _add_tool_commands(sub) -> None:
     """``mjsearch video``, ``recover`` and ``doctor``."""
     video = sub.add_parser("video", help="render the run video from a recorded MCAP alone")
-    video.add_argument("mcap", type=Path, help="run.mcap of a full run")
+    video.add_argument("mcap", type=Path, help="run.mcap of a full or planar run")
     video.add_argument("-o", "--output", type=Path, required=True, help="MP4 file to write")
     video.add_argument(
         "--speed", type=positive_float, default=10.0, help="speed-up over sim time (default 10)"

@@ -137,11 +137,11 @@ class LiveRun:
     stderr: str
 
 
-def watch_run(out: Path, *extra: str) -> LiveRun:
-    """``mjsearch run`` (``RUN``) into ``out`` with ``--live`` and ``extra`` options in a
+def watch_run(out: Path, *extra: str, run: list[str] = RUN) -> LiveRun:
+    """``mjsearch run`` (``run``) into ``out`` with ``--live`` and ``extra`` options in a
     subprocess, watched by a client from its start to its end."""
     port = free_port()
-    args = [*RUN, "--out", str(out), "--live", "--live-port", str(port), *extra]
+    args = [*run, "--out", str(out), "--live", "--live-port", str(port), *extra]
     proc = subprocess.Popen(
         [sys.executable, "-m", "mjsearch.cli", *args],
         stdout=subprocess.PIPE,
@@ -216,6 +216,26 @@ def test_without_the_sidecar_the_episodes_process_serves(tmp_path):
     assert len(run.watched.channels) == len(mcap_channels(run.out / "run.mcap"))
 
 
+def test_a_planar_run_is_served_paced_and_the_same_run(tmp_path):
+    """``--sim planar --live``: the channels and messages of its MCAP, served as it goes
+    at the speed asked, and the result and recording of the run without ``--live``."""
+    planar = ["run", "--sim", "planar", "--world", "office_06", "--max-time", "20"]
+    run = watch_run(tmp_path / "live", "--live-speed", "10", "--no-video", run=planar)
+    assert run.returncode == 0, run.stderr
+    recorded = mcap_channels(run.out / "run.mcap")
+    assert {c["topic"]: advertised(c) for c in run.watched.channels.values()} == recorded
+    assert {(t, ns, data) for t, ns, data, _ in run.watched.messages} <= set(
+        mcap_messages(run.out / "run.mcap")
+    )
+    tf = run.watched.topics("/tf")
+    assert len(tf) >= 100 and tf[-1][3] - tf[0][3] > 0.5 * 20 / 10  # over the run
+    assert run.result["wall_time_s"] >= 20 / 10 and run.result["real_time_factor"] <= 10 * 1.02
+    assert main([*planar, "--no-video", "--out", str(tmp_path / "plain")]) == 0
+    plain = json.loads((tmp_path / "plain" / "result.json").read_text())
+    assert comparable(run.result) == comparable(plain)
+    assert mcap_messages(run.out / "run.mcap") == mcap_messages(tmp_path / "plain" / "run.mcap")
+
+
 def test_a_recorder_serves_from_the_process_that_holds_it_and_stops_on_close(tmp_path):
     port = free_port()
     pose, quat = np.zeros((1, 3)), np.array([[1.0, 0, 0, 0]])
@@ -271,7 +291,7 @@ def cli(args: list[str]) -> int:
     ("extra", "says"),
     [
         (["--live", "--no-record"], "--no-record"),
-        (["--live", "--sim", "graph"], "full run"),
+        (["--live", "--sim", "graph"], "full or planar run"),
         (["--live-port", "9000"], "--live-port needs --live"),
         (["--live", "--live-port", "0"], "1–65535"),
         (["--live", "--live-port", "65536"], "1–65535"),

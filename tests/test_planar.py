@@ -176,7 +176,7 @@ def _planar_cli(*args: str) -> subprocess.CompletedProcess:
 
 def test_cli_runs_a_planar_search(tmp_path) -> None:
     out = tmp_path / "run"
-    proc = _planar_cli("--seed", "1", "--out", str(out))
+    proc = _planar_cli("--seed", "1", "--no-record", "--no-video", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     result = json.loads((out / "result.json").read_text())
     assert result["simulator"] == "planar"
@@ -201,8 +201,8 @@ def test_a_stopped_search_keeps_what_it_recorded(monkeypatch) -> None:
     stop_at = 20.0
     run = planar.PlanarEpisode.run
 
-    def run_then_stop(self, progress=None, should_stop=None):
-        return run(self, progress, lambda: self.time >= stop_at)
+    def run_then_stop(self, progress=None, should_stop=None, observers=()):
+        return run(self, progress, lambda: self.time >= stop_at, observers)
 
     monkeypatch.setattr(planar.PlanarEpisode, "run", run_then_stop)
     result = run_planar(dataclasses.replace(BASE, world="office_25"))

@@ -93,8 +93,11 @@ def _context():
 
 
 def _out_dir(out: Path, run: PlannedRun) -> str | None:
-    """Where a full run writes its files; graph runs write none of their own."""
-    return str(out / "runs" / run_key(run.config)) if run.config.sim == "full" else None
+    """Where a full run writes its files, and a planar run that records (its MCAP and
+    video); graph runs write none of their own."""
+    config = run.config
+    writes = config.sim == "full" or (config.sim == "planar" and (config.record or config.video))
+    return str(out / "runs" / run_key(config)) if writes else None
 
 
 class _Worker:

@@ -32,7 +32,7 @@ Schema (every key but ``name`` and ``strategies`` optional; lists are grid axes)
     width = 320
     height = 240
 
-    [outputs]                             # full runs
+    [outputs]                             # record, video: full and planar runs
     record = false                        # run.mcap per run
     video = false                         # video.mp4 per run
     video_speed = 10.0

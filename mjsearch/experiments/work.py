@@ -41,8 +41,9 @@ def execute(config_dict: dict, out_dir: str | None = None, world_xml: str | None
     Args:
         config_dict: the run's ``RunConfig.to_dict()``.
         out_dir: where a full run writes its files (``result.json``, ``world.xml``,
-            ``run.mcap`` and ``video.mp4`` when the configuration records them);
-            None: a temporary folder, removed after.
+            ``run.mcap`` and ``video.mp4`` when the configuration records them; a
+            planar run, its ``run.mcap`` and ``video.mp4``); None: a temporary folder,
+            removed after (a planar run: none).
         world_xml: the world file's text, to run it from a local copy.
 
     Returns:
@@ -94,7 +95,7 @@ def _run(config: RunConfig, out_dir: str | None) -> dict:
     if config.sim == "planar":
         from mjsearch.sim.planar import run_planar
 
-        return run_planar(config)
+        return run_planar(config, out_dir=None if out_dir is None else Path(out_dir))
     from mjsearch.sim.full_run import run_full
 
     if out_dir is not None:

@@ -9,6 +9,7 @@
 """
 
 from pathlib import Path
+from typing import Any
 
 from mjsearch.record.mcap_recorder import (
     DEFAULT_EPOCH_NS,
@@ -25,6 +26,19 @@ from mjsearch.record.video import VideoConfig, VideoFeed, VideoWriter, render_vi
 LAYOUT_PATH = Path(__file__).with_name("foxglove_layout.json")
 """The Foxglove layout for a run's topics (import it in Foxglove: Layouts → Import)."""
 
+
+def open_recorder(recorder: dict[str, Any], video: dict[str, Any] | None) -> Recorder:
+    """A ``Recorder`` from its keyword arguments; with ``video``, a ``VideoFeed`` of those
+    arguments as its listener, drawing the video from what it records."""
+    feed = VideoFeed(**video) if video is not None else None
+    try:
+        return Recorder(**recorder, listener=feed)
+    except BaseException:
+        if feed is not None:
+            feed.close()
+        raise
+
+
 __all__ = [
     "DEFAULT_EPOCH_NS",
     "LAYOUT_PATH",
@@ -37,6 +51,7 @@ __all__ = [
     "VideoFeed",
     "VideoWriter",
     "close_on_signals",
+    "open_recorder",
     "read_attachments",
     "read_metadata",
     "read_topics",

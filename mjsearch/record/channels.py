@@ -10,9 +10,11 @@ from mjsearch.record.search_messages import DECISION_SCHEMA, STATE_SCHEMA, json_
 
 class RunChannels:
     """Every topic of a run with ``n_robots`` robots: the shared ones, then per robot
-    (lists indexed by robot k). Opened in a fixed order, so channel ids are stable."""
+    (lists indexed by robot k). Opened in a fixed order, so channel ids are stable.
+    Without ``cameras`` (a run that draws no images) the camera topics are not opened,
+    so a live view advertises none."""
 
-    def __init__(self, context: foxglove.Context, n_robots: int) -> None:
+    def __init__(self, context: foxglove.Context, n_robots: int, cameras: bool = True) -> None:
         ctx = context
         self.tf = fc.FrameTransformsChannel("/tf", context=ctx)
         self.image: list[fc.CompressedImageChannel] = []
@@ -22,13 +24,14 @@ class RunChannels:
         self.path: list[fc.PosesInFrameChannel] = []
         for k in range(n_robots):
             ns = f"/robot_{k}"
-            self.image.append(fc.CompressedImageChannel(f"{ns}/camera/image", context=ctx))
-            self.calibration.append(
-                fc.CameraCalibrationChannel(f"{ns}/camera/calibration", context=ctx)
-            )
-            self.annotations.append(
-                fc.ImageAnnotationsChannel(f"{ns}/camera/annotations", context=ctx)
-            )
+            if cameras:
+                self.image.append(fc.CompressedImageChannel(f"{ns}/camera/image", context=ctx))
+                self.calibration.append(
+                    fc.CameraCalibrationChannel(f"{ns}/camera/calibration", context=ctx)
+                )
+                self.annotations.append(
+                    fc.ImageAnnotationsChannel(f"{ns}/camera/annotations", context=ctx)
+                )
             self.scan.append(fc.LaserScanChannel(f"{ns}/scan", context=ctx))
             self.path.append(fc.PosesInFrameChannel(f"{ns}/path", context=ctx))
         self.world = fc.SceneUpdateChannel("/scene/world", context=ctx)

@@ -51,7 +51,8 @@ class RecordListener(Protocol):
 
 
 class RunMcap:
-    """The open MCAP of one run, with :class:`RunChannels` for ``n_robots`` robots.
+    """The open MCAP of one run, with :class:`RunChannels` for ``n_robots`` robots (and
+    their cameras', unless ``cameras`` is False).
 
     Writes the ``metadata`` record and ``world_xml`` as the ``world.xml``
     attachment, and flushes, before it returns (``Recorder`` documents the options).
@@ -70,6 +71,7 @@ class RunMcap:
         allow_overwrite: bool,
         listener: RecordListener | None,
         live: live_view.LiveView | None = None,
+        cameras: bool = True,
     ) -> None:
         if not 0 < chunk_size <= MAX_CHUNK_BYTES:
             raise ValueError(
@@ -90,7 +92,7 @@ class RunMcap:
             self._stop_server()
             raise
         try:
-            self.channels = RunChannels(self._context, n_robots)
+            self.channels = RunChannels(self._context, n_robots, cameras)
             self._write_header(metadata, world_xml)
         except BaseException:
             try:

@@ -96,7 +96,8 @@ class Recorder:
         world_xml: the compiled world MJCF, attached as ``world.xml``.
         seed: the run's seed (metadata), if not already in ``config["seed"]``.
         camera: the robots' camera (all robots share the model), for calibration
-            and the camera frames in ``/tf``; None if the run has no camera.
+            and the camera frames in ``/tf``; None if the run has no camera model
+            (calibrations then assume a 60° vertical view).
         laser_pos: the laser's origin in ``robot_k/base_link``, m.
         strategy: in the metadata and JSON messages; defaults to ``config["strategy"]["name"]``.
         epoch_ns: timeline offset of sim time 0, ns since the Unix epoch.
@@ -109,6 +110,9 @@ class Recorder:
         live: serve the run as it is written on a Foxglove WebSocket server at
             ``live.host:live.port`` (``record.live``; its ``speed`` is the episode's to
             keep), stopped on :meth:`close`; ``LiveServerError`` if it cannot bind.
+        camera_images: False for a run that draws no camera images (the planar
+            simulator): no camera topics are opened (a live view advertises none) and
+            the metadata says so, so that the video leaves out the camera panels.
     """
 
     def __init__(
@@ -129,6 +133,7 @@ class Recorder:
         allow_overwrite: bool = False,
         listener: RecordListener | None = None,
         live: LiveView | None = None,
+        camera_images: bool = True,
     ) -> None:
         if n_robots < 1:
             raise ValueError(f"Recorder: n_robots must be ≥ 1, got {n_robots}")
@@ -150,6 +155,7 @@ class Recorder:
             strategy=self.strategy,
             epoch_ns=self.epoch_ns,
             camera=camera,
+            camera_images=camera_images,
         )
         self._file = RunMcap(
             self.path,
@@ -162,6 +168,7 @@ class Recorder:
             allow_overwrite=allow_overwrite,
             listener=listener,
             live=live,
+            cameras=camera_images,
         )
         self._ch = self._file.channels
         self.flush_interval_s = self._file.flush_interval_s

@@ -33,6 +33,7 @@ def run_metadata(
     strategy: str,
     epoch_ns: int,
     camera: CameraSpec | None,
+    camera_images: bool = True,
 ) -> dict[str, str]:
     """The metadata record of a run with JSON-ready ``config``."""
     meta = {
@@ -44,6 +45,8 @@ def run_metadata(
         "time": "sim time, s since epoch_ns; never wall clock",
         "versions": json.dumps(versions(), sort_keys=True),
     }
+    if not camera_images:
+        meta["camera_images"] = "false"  # the run draws none (a planar run)
     if camera is not None:
         meta["camera"] = json.dumps(
             {"width": camera.width, "height": camera.height, "fovy_deg": camera.fovy_deg}
@@ -56,8 +59,9 @@ class RunInfo:
     """What the video needs of a run's metadata (defaults for a record that lacks it)."""
 
     n_robots: int = 1
-    camera_size: tuple[int, int] = DEFAULT_CAMERA_SIZE
-    """(W, H) of the camera images, px."""
+    camera_size: tuple[int, int] | None = DEFAULT_CAMERA_SIZE
+    """(W, H) of the camera images, px; None: the run draws no camera images (a planar
+    run's record says ``camera_images = false``)."""
     strategy: str = ""
     epoch_ns: int = DEFAULT_EPOCH_NS
     """Timeline offset of sim time 0, ns since the Unix epoch."""
@@ -71,6 +75,8 @@ class RunInfo:
         if "camera" in meta:
             cam = json.loads(meta["camera"])
             size = (int(cam["width"]), int(cam["height"]))
+        if meta.get("camera_images") == "false":
+            size = None
         return cls(
             n_robots=int(meta.get("n_robots", "1")),
             camera_size=size,

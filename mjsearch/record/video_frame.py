@@ -3,7 +3,8 @@
 Beside each other: a top-down map (obstacles, regions shaded by probability
 relative to the current maximum and labelled to fit, the robots with their trails
 and planned paths, the targets, ringed once found) and every robot's latest camera
-image with its detection boxes; above, a caption with sim time, strategy and
+image with its detection boxes (under a bar with its state and goal; the bar alone in
+a run without camera images); above, a caption with sim time, strategy and
 targets found; below, the legend (:mod:`mjsearch.record.video_legend`). The map
 layer is redrawn only when the state's map changed; the rest is drawn per frame.
 """
@@ -34,6 +35,7 @@ _FONT = FONT
 _AA = cv2.LINE_AA
 _LABEL_PX = 22  # camera label bar height
 _DARK_INK, _LIGHT_INK = (20, 20, 20), (250, 250, 250)
+_MUTED = (150, 150, 150)  # a note in the camera column
 
 
 def _ink(under: np.ndarray) -> tuple[int, int, int]:
@@ -86,7 +88,8 @@ class FramePainter:
     Args:
         state: what the frames show.
         config: sizes and the speed-up shown in the caption.
-        camera_size: ``(W, H)`` of the robots' camera images, px.
+        camera_size: ``(W, H)`` of the robots' camera images, px; None: the run has no
+            camera images (a planar run): each robot's label bar alone.
         robot_radius_m: the robots' radius, m, to draw them to scale; None: discs of
             :data:`ROBOT_MARKER_PX`.
     """
@@ -95,12 +98,14 @@ class FramePainter:
         self,
         state: ShownState,
         config: VideoConfig,
-        camera_size: tuple[int, int],
+        camera_size: tuple[int, int] | None,
         robot_radius_m: float | None = None,
     ) -> None:
         self.state = state
         self.config = config
-        self.camera_size = (int(camera_size[0]), int(camera_size[1]))
+        self.camera_size = (
+            None if camera_size is None else (int(camera_size[0]), int(camera_size[1]))
+        )
         self.robot_radius_m = None if robot_radius_m is None else float(robot_radius_m)
         self._layout: _Layout | None = None
         self._map: _MapLayer | None = None
@@ -127,15 +132,20 @@ class FramePainter:
             self._draw_robots(view, self._map)
         for k in range(self.state.n_robots):
             self._draw_camera(frame, k, lay)
+        if lay.cam_h == 0:
+            y = self.config.caption_px + self.state.n_robots * _LABEL_PX + 24
+            cv2.putText(frame, "no camera images", (lay.cam_x + 6, y), _FONT, 0.5, _MUTED, 1, _AA)
         self._draw_caption(frame, t, final)
         frame[lay.height - len(lay.legend) :] = lay.legend
         return frame
 
     def _make_layout(self) -> _Layout:
         cfg = self.config
-        cw, ch = self.camera_size
         cam_w = cfg.camera_width_px
-        cam_h = round(cam_w * ch / cw)
+        cam_h = 0  # no camera images: the label bars alone
+        if self.camera_size is not None:
+            cw, ch = self.camera_size
+            cam_h = round(cam_w * ch / cw)
         body_h = max(cfg.map_height_px, self.state.n_robots * (cam_h + _LABEL_PX))
         occ = self.state.occupancy
         rows, cols = occ.shape if occ is not None else (1, 1)
@@ -247,6 +257,8 @@ class FramePainter:
         frame[y : y + _LABEL_PX, x : x + cw] = (40, 40, 46)
         label, ink = self._camera_label(k), _lighter(ROBOT_RGB[k % 8], 0.45)
         cv2.putText(frame, label, (x + 6, y + _LABEL_PX - 6), _FONT, 0.5, ink, 1, _AA)
+        if chh == 0:  # a run without camera images
+            return
         view = frame[y + _LABEL_PX : y + _LABEL_PX + chh, x : x + cw]
         img = self.state.camera_rgb(k)
         if img is None:

@@ -29,7 +29,8 @@ class VideoWriter:
     Args:
         path: the ``.mp4`` to write (its folder is created).
         n_robots: team size ``N``.
-        camera_size: ``(W, H)`` of the robots' camera images, px.
+        camera_size: ``(W, H)`` of the robots' camera images, px; None: the run has no
+            camera images (each robot's state bar is shown without one).
         config: pace, size and encoder settings.
         strategy: shown in the caption until a state message names it.
         robot_radius_m: the robots' radius, m (the caller's robot model), to draw them
@@ -41,7 +42,7 @@ class VideoWriter:
         path: str | Path,
         *,
         n_robots: int,
-        camera_size: tuple[int, int] = (320, 240),
+        camera_size: tuple[int, int] | None = (320, 240),
         config: VideoConfig | None = None,
         strategy: str = "",
         robot_radius_m: float | None = None,
@@ -51,7 +52,9 @@ class VideoWriter:
         self.path = Path(path)
         self.n_robots = int(n_robots)
         self.config = config or VideoConfig()
-        self.camera_size = (int(camera_size[0]), int(camera_size[1]))
+        self.camera_size = (
+            None if camera_size is None else (int(camera_size[0]), int(camera_size[1]))
+        )
         self.shown = ShownState(self.n_robots, strategy)
         self.painter = FramePainter(self.shown, self.config, self.camera_size, robot_radius_m)
         self.frames_written = 0

@@ -63,18 +63,18 @@ class RunConfig:
         prior_variation: ``v`` in [0, 1): the truth is the prior perturbed by ±v.
         strategy: RS / PB / DPE and its parameters.
         max_time_s: sim-time limit, s; reaching it is reported as timed out.
-        obstacles: boxes placed at random, unknown to the robots (full run).
-        camera_hz: camera rate, Hz of sim time (full run).
-        camera_width, camera_height: camera image size, pixels (full run).
+        obstacles: boxes placed at random, unknown to the robots (every simulator).
+        camera_hz: camera rate, Hz of sim time (full and planar runs).
+        camera_width, camera_height: camera image size, pixels (full and planar runs).
         sidecar: cameras, detection and recorder in a second process (full run;
             the same result either way).
         skip_blind_frames: do not draw a camera frame whose view frustum meets no
             target-like surface (it could detect nothing; ``perception/view_gate.py``);
             applies only while nothing records frames (``record`` and ``video``
             off). The same result either way (full run).
-        record: write ``run.mcap`` (full run).
-        video: write ``video.mp4`` (full run).
-        video_speed: video speed-up over sim time (full run).
+        record: write ``run.mcap`` (full and planar runs).
+        video: write ``video.mp4`` (full and planar runs).
+        video_speed: video speed-up over sim time (full and planar runs).
         failures: ``(robot, time_s)`` pairs: robot ``k`` stops for good at sim time
             ``time_s`` (s ≥ 0; a full run at its first control tick from then on).
             Given as pairs or ``"K@T"`` strings (``"K@T,K@T"`` too); kept sorted.

@@ -52,7 +52,7 @@ from mjsearch.sim.heterogeneous import (
     speed_scale,
 )
 from mjsearch.sim.lookout import Lookout, view_gate
-from mjsearch.sim.obstacles import place_obstacles
+from mjsearch.sim.obstacles import OBSTACLE_HALF_HEIGHT_M, OBSTACLE_RGBA, place_obstacles
 from mjsearch.sim.result import Startup
 from mjsearch.sim.search_world import SearchWorld, prepare, run_targets
 from mjsearch.sim.sensing import InlineSensing, SidecarSensing
@@ -142,10 +142,10 @@ class Episode:
             self.spec.worldbody.add_geom(
                 name=f"obstacle/{k}",
                 type=mujoco.mjtGeom.mjGEOM_BOX,
-                pos=[x, y, 0.35],
-                size=[hx, hy, 0.35],
+                pos=[x, y, OBSTACLE_HALF_HEIGHT_M],
+                size=[hx, hy, OBSTACLE_HALF_HEIGHT_M],
                 quat=[math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)],
-                rgba=[0.35, 0.33, 0.30, 1.0],
+                rgba=list(OBSTACLE_RGBA),
             )
         for k, s in enumerate(self.world.spawns[: self.config.robots]):
             attach_robot(self.spec, k, s.x, s.y, s.yaw)

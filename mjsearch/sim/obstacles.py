@@ -21,6 +21,10 @@ from mjsearch.world.rasterize import rasterize
 
 SIZE_RANGE_M = (0.25, 0.6)
 """Side length of an obstacle box, m (uniform per side)."""
+OBSTACLE_HALF_HEIGHT_M = 0.35
+"""Half the height of an obstacle box, m (it stands on the floor)."""
+OBSTACLE_RGBA = (0.35, 0.33, 0.30, 1.0)
+"""An obstacle box's colour."""
 KEEP_OFF_SPAWN_M = 1.5
 KEEP_OFF_TARGET_M = 0.8
 MAX_TRIES = 200

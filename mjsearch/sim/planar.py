@@ -25,10 +25,14 @@ lighting, other robots in the camera's view.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import shutil
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -59,6 +63,9 @@ from mjsearch.sim.team_travel import TeamTravel
 from mjsearch.world.rasterize import rasterize
 from mjsearch.world.semantics import World, load_world
 from mjsearch.world.targets import TARGET_HEIGHT_M
+
+if TYPE_CHECKING:  # mjsearch.record is imported only where a run records
+    from mjsearch.record.live import LiveView
 
 CONTROL_HZ = 10.0
 """Navigation (control) rate of the planar simulator, Hz (the laser's rate)."""
@@ -219,8 +226,13 @@ class PlanarEpisode:
         self,
         progress: Callable[[float, int, int], None] | None = None,
         should_stop: Callable[[], bool] | None = None,
+        observers: Sequence[Callable[[float], None]] = (),
     ) -> dict:
-        """Simulate until every target is found, the time limit, or ``should_stop()``."""
+        """Simulate until every target is found, the time limit, or ``should_stop()``.
+
+        Each of ``observers`` (e.g. a ``PlanarRecording``) is called with the sim time
+        ``t`` (s) at every tick, once the robots have acted at ``t`` and before they
+        move on: they read the state, never change it."""
         start = time.perf_counter()
         dt = 1.0 / CONTROL_HZ
         camera_period = 1.0 / self.config.camera_hz
@@ -244,6 +256,8 @@ class PlanarEpisode:
             for body in self.bodies:
                 body.time = t
             tasks.update(t)
+            for observer in observers:
+                observer(t)
             if self.coordinator.done:
                 break
             for k, body in enumerate(self.bodies):
@@ -300,31 +314,85 @@ def _box_outline(x: float, y: float, hx: float, hy: float, yaw: float) -> np.nda
     return np.stack([x + c * u - s * v, y + s * u + c * v], axis=1)
 
 
-def run_planar(config: RunConfig, startup: Startup | None = None) -> dict:
+def run_planar(
+    config: RunConfig,
+    startup: Startup | None = None,
+    out_dir: Path | None = None,
+    live: LiveView | None = None,
+) -> dict:
     """One planar run (``--sim planar``); returns the result dict. ``startup``, when
-    given, is told the step begun (``loading the world`` … ``searching``).
+    given, is told the step begun (``loading the world`` … ``searching``). With
+    ``out_dir``, the run's ``run.mcap`` (``config.record``) and ``video.mp4``
+    (``config.video``) are written there (``sim/planar_recording.py``); the caller
+    writes ``result.json``. ``live`` (``out_dir`` and ``config.record`` needed) serves
+    the recording as it is written and paces the run to ``live.speed`` × real time
+    (the result is the same run's, but its wall-clock fields).
+
+    Raises:
+        LiveServerError: ``live``'s port is in use (checked before the start-up too).
 
     Ctrl-C or SIGTERM during start-up raises ``KeyboardInterrupt`` (the caller writes
-    an ``interrupted`` result with the stage); during the search they stop it at the
-    next tick, and the result keeps everything the search recorded until then
-    (outcome ``interrupted``, ``stage = "searching"``).
+    an ``interrupted`` result with the stage; an output opened already is closed);
+    during the search they stop it at the next tick, and the result keeps everything
+    the search recorded until then (outcome ``interrupted``, ``stage = "searching"``),
+    as do the MCAP and the video.
     """
+    if live is not None:
+        if out_dir is None or not config.record:
+            raise ValueError("run_planar: a live view needs the recording (out_dir, record)")
+        from mjsearch.record.live import check_available
+
+        check_available(live)  # before the start-up
     start = time.perf_counter()
     startup = startup or Startup()
-    with StopRequest(interrupting=True) as stop:
+    with StopRequest(interrupting=True) as stop, contextlib.ExitStack() as stack:
         episode = PlanarEpisode(config, startup)
+        observers: list = []
+        if out_dir is not None and (config.record or config.video):
+            startup.stage = "opening the outputs"
+            observers.append(stack.enter_context(_recording(episode, Path(out_dir), live)))
+        if live is not None:
+            from mjsearch.record.live import Pacer
+
+            observers.append(Pacer(live.speed, lambda: stop.requested).wait)
         startup.stage = "searching"
         stop.interrupting = False
-        record = episode.run(should_stop=lambda: stop.requested)
-    return robot_run_result(
-        config=config,
-        episode=episode,
-        simulator="planar",
-        record=record,
-        end_time=episode.time,
-        wall_time_s=time.perf_counter() - start,
-        extra=_extra(episode),
-    )
+        record = episode.run(should_stop=lambda: stop.requested, observers=observers)
+        result = robot_run_result(
+            config=config,
+            episode=episode,
+            simulator="planar",
+            record=record,
+            end_time=episode.time,
+            wall_time_s=time.perf_counter() - start,
+            extra=_extra(episode),
+        )
+        for observer in observers:
+            getattr(observer, "finish", lambda r: None)(result)
+    return result
+
+
+def _recording(episode: PlanarEpisode, out_dir: Path, live: LiveView | None):
+    """The run's ``PlanarRecording`` into ``out_dir`` (made here unless the live
+    server cannot start: then a folder made here is removed)."""
+    from mjsearch.record.live import LiveServerError
+    from mjsearch.sim.planar_recording import PlanarRecording
+
+    config = episode.config
+    fresh = not out_dir.exists()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        return PlanarRecording(
+            episode,
+            out_dir / "run.mcap" if config.record else None,
+            out_dir / "video.mp4" if config.video else None,
+            speed=config.video_speed,
+            live=live,
+        )
+    except LiveServerError:
+        if fresh:
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise
 
 
 def _extra(episode: PlanarEpisode) -> dict:

@@ -178,6 +178,20 @@ class PlanarLaser:
         return self._scan is not None
 
     @property
+    def swept_at(self) -> float | None:
+        """When the laser last swept, s (None before its first sweep)."""
+        return self._scan_time
+
+    def full_sweep(self, pose: Pose) -> np.ndarray:
+        """Every beam of the fan cast from ``pose`` on the true map: ranges (m; ``inf``
+        where nothing is within the laser's range), beam by beam from ``fan[0]``. For
+        the recording only: the search casts just the beams that can mark something
+        (:meth:`scan`), and this changes nothing it reads."""
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
+        return self.truth.ranges(origin, pose.yaw + self.fan, self.config.range_m)
+
+    @property
     def laser(self) -> Scan | None:
         """The last scan taken: its hits off the robot's map (a scan of no beams when it
         had none; built only when read, since the navigator reads only scans handed

@@ -138,17 +138,10 @@ def _closing(what: str) -> Iterator[None]:
 
 
 def open_recorder(recorder: dict[str, Any], video: dict[str, Any] | None):
-    """A ``Recorder`` from its keyword arguments; with ``video``, a ``VideoFeed`` of those
-    arguments as its listener, drawing the video from what it records."""
-    from mjsearch.record import Recorder, VideoFeed
+    """``mjsearch.record.open_recorder``, imported only where a run records."""
+    from mjsearch.record import open_recorder as open_it
 
-    feed = VideoFeed(**video) if video is not None else None
-    try:
-        return Recorder(**recorder, listener=feed)
-    except BaseException:
-        if feed is not None:
-            feed.close()
-        raise
+    return open_it(recorder, video)
 
 
 # -- the recorder calls ---------------------------------------------------------------------

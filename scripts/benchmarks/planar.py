@@ -10,6 +10,9 @@ once per worker, as the batch does; the preparation is counted). The estimate ru
 high: seeds 0-1 hold the slowest office_25 runs. ``python scripts/bench.py
 planar_sweep`` runs the whole sweep on two workers instead (about 10 minutes).
 
+One more row: what recording a planar run's ``run.mcap`` costs it (the same run with
+and without, ``run_planar``).
+
 The machine's speed moves by a third within an hour, so each strategy's figure comes
 with a gauge measured just before its runs: one whole path field on office_25's prior
 map (SciPy's Dijkstra over the move graph with the route planner's clearance cost, the
@@ -20,15 +23,18 @@ figure to compare between sessions.
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
 from benchmarks import median_us, row
 from mjsearch.planning.strategies import StrategyConfig
 from mjsearch.planning.wavefront import distance_field
 from mjsearch.robot.nav_config import NavigatorConfig
 from mjsearch.sim.config import RunConfig
-from mjsearch.sim.planar import PlanarEpisode
+from mjsearch.sim.planar import PlanarEpisode, run_planar
 from mjsearch.sim.search_world import SearchWorld, prepare
 from mjsearch.world.semantics import load_world
 
@@ -66,6 +72,24 @@ def _gauge_s(search: SearchWorld, repeats: int = 5) -> float:
     )
 
 
+def _recording_cost() -> tuple[float, float, float, int]:
+    """(recorded / bare wall time, both s, the MCAP's bytes) of ``run_planar`` on
+    office_25 DPE seed 0 with its MCAP (``PlanarRecording``) and without outputs."""
+    config = RunConfig(
+        world="office_25", sim="planar", seed=0, strategy=StrategyConfig(name="DPE"), video=False
+    )
+    walls = []
+    for record in (False, True, False):
+        with tempfile.TemporaryDirectory(prefix="mjsearch-bench-") as folder:
+            start = time.perf_counter()
+            run_planar(dataclasses.replace(config, record=record), out_dir=Path(folder))
+            walls.append(time.perf_counter() - start)
+            if record:
+                size = (Path(folder) / "run.mcap").stat().st_size
+    bare = (walls[0] + walls[2]) / 2
+    return walls[1] / bare, walls[1], bare, size
+
+
 def run(quick: bool) -> list[dict]:
     search = prepare(load_world("office_25"), n_robots=2)
     rows = []
@@ -92,6 +116,17 @@ def run(quick: bool) -> list[dict]:
             "ms",
             None,
             "median of the three gauges (" + " / ".join(f"{g * 1e3:.1f}" for g in gauges) + " ms)",
+        )
+    )
+    ratio, recorded, bare, size = _recording_cost()
+    rows.append(
+        row(
+            "planar office_25 DPE seed 0 with run.mcap / without",
+            ratio,
+            "ratio",
+            None,
+            f"run_planar {recorded:.2f} s recorded against {bare:.2f} s (mean of one before "
+            f"and one after); the MCAP {size / 1e6:.2f} MB, no video",
         )
     )
     seeds = 1 if quick else 2

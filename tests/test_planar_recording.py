@@ -1,0 +1,216 @@
+"""A planar run's ``run.mcap`` and ``video.mp4``: the topics of a full run but the
+cameras', sim time throughout, the same result as without them, the video from the
+MCAP alone, an interrupted run's file, the command line and a batch."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from recording_fixture import differing_frames, video_frames
+
+from mjsearch.cli import main
+from mjsearch.experiments.batch import run_batch
+from mjsearch.experiments.spec import parse_experiment
+from mjsearch.experiments.table import read_rows
+from mjsearch.planning.strategies import StrategyConfig
+from mjsearch.record import readback
+from mjsearch.record.mcap_recorder import DEFAULT_EPOCH_NS
+from mjsearch.record.plain_data import METADATA_NAME
+from mjsearch.record.run_metadata import RunInfo
+from mjsearch.record.video_config import VideoConfig
+from mjsearch.sim.config import RunConfig
+from mjsearch.sim.planar import PlanarEpisode, run_planar
+from mjsearch.sim.result import comparable
+
+CONFIG = RunConfig(
+    world="office_10",
+    sim="planar",
+    seed=2,
+    obstacles=2,
+    strategy=StrategyConfig(name="DPE"),
+    video_speed=20.0,
+)
+CAMERA_TOPICS = ("camera/image", "camera/calibration", "camera/annotations")
+
+
+@pytest.fixture(scope="module")
+def planar_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("planar_run")
+    return out, run_planar(CONFIG, out_dir=out)
+
+
+@pytest.fixture(scope="module")
+def topics(planar_run):
+    out, _ = planar_run
+    return readback.read_topics(out / "run.mcap")
+
+
+def test_recording_changes_nothing_in_the_result(planar_run, tmp_path):
+    out, recorded = planar_run
+    assert sorted(p.name for p in out.iterdir()) == ["run.mcap", "video.mp4"]
+    quiet = run_planar(dataclasses.replace(CONFIG, record=False, video=False), out_dir=tmp_path)
+    assert list(tmp_path.iterdir()) == []  # nothing to record: nothing written
+    assert {**comparable(quiet), "config": None} == {**comparable(recorded), "config": None}
+    assert recorded["all_found"], recorded["outcome"]
+
+
+def test_mcap_has_a_full_runs_topics_but_the_cameras(planar_run):
+    out, _ = planar_run
+    expected = {
+        topic: schema
+        for topic, schema in readback.expected_topics(2).items()
+        if not topic.endswith(CAMERA_TOPICS)
+    }
+    assert readback.topic_schemas(out / "run.mcap") == expected
+    meta = readback.read_metadata(out / "run.mcap")[METADATA_NAME]
+    assert json.loads(meta["config"])["sim"] == "planar"
+    assert RunInfo.from_metadata(meta).camera_size is None  # no camera images
+
+
+def test_times_are_sim_time_and_match_the_stamps(topics, planar_run):
+    _, result = planar_run
+    end = DEFAULT_EPOCH_NS + (result["end_time_s"] + 1.0) * 1e9
+    for topic, msgs in topics.items():
+        times = [t for t, _ in msgs]
+        assert times == sorted(times), topic
+        assert DEFAULT_EPOCH_NS <= times[0] and times[-1] <= end, topic
+        for t, msg in msgs:
+            assert all(s == t for s in readback.message_stamps(msg, DEFAULT_EPOCH_NS)), topic
+
+
+def test_every_laser_sweep_is_the_whole_fan_on_the_true_map(topics, planar_run):
+    """A sweep per robot every 0.1 s of the run, each the laser's 180° fan; its hits
+    lie where the true map (the unknown boxes and the targets in it) is occupied."""
+    out, result = planar_run
+    episode = PlanarEpisode(CONFIG)  # the same true map and laser for the seed
+    laser = episode.bodies[0].sensors
+    ticks = round(result["end_time_s"] * 10)
+    for k in range(2):
+        scans = topics[f"/robot_{k}/scan"]
+        assert abs(len(scans) - ticks) <= 1
+        _, scan = scans[len(scans) // 2]
+        assert len(scan["ranges"]) == laser.config.beams
+        assert scan["end_angle"] - scan["start_angle"] == pytest.approx(laser.config.fov_rad)
+    # Where the sweep at t stands: robot 0's transform at t; each hit's sample (a
+    # quarter cell past the range reported, raycast.py) is in an occupied cell.
+    tf = {t: msg for t, msg in topics["/tf"]}
+    t, scan = topics["/robot_0/scan"][len(topics["/robot_0/scan"]) // 2]
+    base = next(tr for tr in tf[t]["transforms"] if tr["child_frame_id"] == "robot_0/base_link")
+    x, y = base["translation"]["x"], base["translation"]["y"]
+    q = base["rotation"]
+    yaw = 2.0 * math.atan2(q["z"], q["w"])
+    ox, oy = (
+        x + scan["pose"]["position"]["x"] * math.cos(yaw),
+        y + scan["pose"]["position"]["x"] * math.sin(yaw),
+    )
+    ranges = np.asarray(scan["ranges"], float)
+    angles = yaw + np.linspace(scan["start_angle"], scan["end_angle"], len(ranges))
+    hit = np.isfinite(ranges)
+    assert hit.sum() > len(ranges) // 2  # indoors most beams end on something
+    reach = ranges[hit] + 0.5 * episode.truth.step
+    ends = np.stack([ox + np.cos(angles[hit]) * reach, oy + np.sin(angles[hit]) * reach], axis=1)
+    assert episode.truth.occupied_at(ends).all()
+
+
+def test_last_state_agrees_with_the_result(topics, planar_run):
+    _, result = planar_run
+    _, state = topics["/search/state"][-1]
+    assert state["event"] == result["outcome"]
+    assert state["targets_found"] == sum(t["found_time_s"] is not None for t in result["targets"])
+    np.testing.assert_allclose(state["map"], result["final_map"])
+    assert len(topics["/search/decisions"]) == len(result["decisions"])
+    _, world = topics["/scene/world"][0]
+    groups = {e["id"]: e["cubes"] for e in world["entities"]}
+    assert len(groups["walls"]) > 10 and groups["furniture"]
+    boxes = [(c["pose"]["position"]["x"], c["pose"]["position"]["y"]) for c in groups["obstacles"]]
+    placed = [(b["x"], b["y"]) for b in result["planar"]["obstacles"]]
+    assert len(placed) == CONFIG.obstacles
+    np.testing.assert_allclose(boxes, placed)
+
+
+def test_the_video_is_drawn_and_mjsearch_video_redraws_it(planar_run, tmp_path):
+    """Frames of the map without camera panels, at the run's speed-up; ``mjsearch video``
+    draws the same frames from the MCAP alone."""
+    out, result = planar_run
+    frames = video_frames(out / "video.mp4")
+    regular = math.ceil(
+        result["end_time_s"] / VideoConfig(speed=CONFIG.video_speed).frame_dt - 1e-6
+    )
+    assert len(frames) > regular
+    assert frames[regular // 2].std() > 20
+    again = tmp_path / "again.mp4"
+    speed = ["--speed", str(CONFIG.video_speed)]
+    assert main(["video", str(out / "run.mcap"), "-o", str(again), *speed]) == 0
+    assert differing_frames(out / "video.mp4", again) == []
+
+
+def test_an_interrupted_run_keeps_its_recording(tmp_path):
+    """Ctrl-C during the search: exit 130, an ``interrupted`` result, and a complete
+    MCAP whose last state says so (the video closed too)."""
+    out = tmp_path / "run"
+    command = ["run", "--sim", "planar", "--world", "office_40", "--seed", "1"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mjsearch.cli", *command, "--video-speed", "2", "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    deadline = time.time() + 120
+    while time.time() < deadline and not (out / "run.mcap").exists():
+        time.sleep(0.05)
+    time.sleep(2.0)  # well into the search
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    result = json.loads((out / "result.json").read_text())
+    assert result["outcome"] == "interrupted" and not result["all_found"]
+    assert readback.is_complete(out / "run.mcap")
+    topics = readback.read_topics(out / "run.mcap")
+    assert len(topics["/tf"]) > 10
+    assert topics["/search/state"][-1][1]["event"] == "interrupted"
+    assert len(video_frames(out / "video.mp4")) > 1
+
+
+def test_the_command_line_records_by_default(tmp_path, capsys):
+    base = ["run", "--sim", "planar", "--world", "office_06", "--seed", "1"]
+    assert main([*base, "--out", str(tmp_path / "all"), "--video-speed", "40"]) == 0
+    assert sorted(p.name for p in (tmp_path / "all").iterdir()) == [
+        "result.json",
+        "run.mcap",
+        "video.mp4",
+    ]
+    assert "run.mcap" in capsys.readouterr().out  # (--no-record --no-video: test_planar.py)
+
+
+def test_a_batch_keeps_a_planar_runs_recording(tmp_path):
+    experiment = parse_experiment(
+        "\n".join(
+            [
+                'name = "planar_recorded"',
+                'sim = "planar"',
+                'worlds = ["office_06"]',
+                "robots = [2]",
+                "seeds = [0]",
+                "[outputs]",
+                "record = true",
+                "[[strategies]]",
+                'label = "PB"',
+                'name = "PB"',
+            ]
+        ),
+        "planar_recorded.toml",
+    )
+    out = tmp_path / "batch"
+    assert run_batch(experiment, out, jobs=1, progress=False).ok
+    (row,) = read_rows(out / "runs.csv")
+    files = sorted(p.name for p in (out / "runs" / row["key"]).iterdir())
+    assert files == ["result.json", "run.mcap"]

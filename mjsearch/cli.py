@@ -319,14 +319,11 @@ def _run(args: argparse.Namespace) -> int:
     if config.sim == "planar":
         result = _run_fast_interruptible(config, out, live)
         write_result(result, out)
-        print(summary_line(result))
-        files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
-        print(f"wrote {out}/ ({files})")
-        return 130 if result["outcome"] == "interrupted" else 0
-    from mjsearch.gl import check_gl
+    else:
+        from mjsearch.gl import check_gl
 
-    check_gl()
-    result = _run_full(config, out, live)
+        check_gl()
+        result = _run_full(config, out, live)
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
     print(f"wrote {out}/ ({files})")
@@ -740,7 +737,7 @@ def _add_strategy_options(run, d) -> None:
 
 
 def _add_full_run_options(run, d) -> None:
-    """``mjsearch run``: the full run's cameras, outputs and live view."""
+    """``mjsearch run``: the cameras, outputs and live view of full and planar runs."""
     robots = run.add_argument_group(
         "cameras and obstacles (--sim full and planar; --obstacles on the graph too)"
     )

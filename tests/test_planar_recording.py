@@ -63,6 +63,28 @@ def test_recording_changes_nothing_in_the_result(planar_run, tmp_path):
     assert recorded["all_found"], recorded["outcome"]
 
 
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"robots": 1, "obstacles": 0},
+        {
+            "robot_speeds": (0.5, 0.3),
+            "failures": ((1, 20.0),),
+            "strategy": StrategyConfig(name="PB"),
+        },
+    ],
+    ids=["one robot", "a slow robot that fails"],
+)
+def test_recording_changes_nothing_for_other_teams(tmp_path, change):
+    config = dataclasses.replace(CONFIG, video=False, **change)
+    recorded = run_planar(config, out_dir=tmp_path)
+    quiet = run_planar(dataclasses.replace(config, record=False))
+    assert {**comparable(quiet), "config": None} == {**comparable(recorded), "config": None}
+    topics = readback.read_topics(tmp_path / "run.mcap")
+    assert topics["/search/state"][-1][1]["event"] == recorded["outcome"]
+    assert len(topics["/tf"]) >= round(recorded["end_time_s"] * 10)
+
+
 def test_mcap_has_a_full_runs_topics_but_the_cameras(planar_run):
     out, _ = planar_run
     expected = {
@@ -128,6 +150,15 @@ def test_last_state_agrees_with_the_result(topics, planar_run):
     assert state["targets_found"] == sum(t["found_time_s"] is not None for t in result["targets"])
     np.testing.assert_allclose(state["map"], result["final_map"])
     assert len(topics["/search/decisions"]) == len(result["decisions"])
+    # The robots where the run ended, at its end: the last transforms and the last state.
+    t_end, tf = topics["/tf"][-1]
+    assert t_end == DEFAULT_EPOCH_NS + round(result["end_time_s"] * 1e9)
+    bases = [
+        tr["translation"] for tr in tf["transforms"] if tr["child_frame_id"].endswith("base_link")
+    ]
+    np.testing.assert_allclose(
+        [(b["x"], b["y"]) for b in bases], [(r["x"], r["y"]) for r in state["robots"]]
+    )
     _, world = topics["/scene/world"][0]
     groups = {e["id"]: e["cubes"] for e in world["entities"]}
     assert len(groups["walls"]) > 10 and groups["furniture"]
@@ -142,11 +173,18 @@ def test_the_video_is_drawn_and_mjsearch_video_redraws_it(planar_run, tmp_path):
     draws the same frames from the MCAP alone."""
     out, result = planar_run
     frames = video_frames(out / "video.mp4")
-    regular = math.ceil(
-        result["end_time_s"] / VideoConfig(speed=CONFIG.video_speed).frame_dt - 1e-6
-    )
+    cfg = VideoConfig(speed=CONFIG.video_speed)
+    regular = math.ceil(result["end_time_s"] / cfg.frame_dt - 1e-6)
     assert len(frames) > regular
-    assert frames[regular // 2].std() > 20
+    cam_x = frames[0].shape[1] - cfg.camera_width_px  # where the camera column starts
+    first, middle = (
+        f[cfg.caption_px :, :cam_x].astype(int) for f in (frames[0], frames[regular // 2])
+    )
+    assert np.abs(first - middle).max() > 100  # the robots moved on the map
+    # The camera column: the robots' state bars and a note, then nothing (no images).
+    below = cfg.caption_px + 2 * 22 + 40
+    column = frames[regular // 2][below : cfg.caption_px + cfg.map_height_px, cam_x:]
+    assert np.abs(column.astype(int) - column[0, 0]).max() <= 3  # the background alone
     again = tmp_path / "again.mp4"
     speed = ["--speed", str(CONFIG.video_speed)]
     assert main(["video", str(out / "run.mcap"), "-o", str(again), *speed]) == 0
@@ -164,12 +202,17 @@ def test_an_interrupted_run_keeps_its_recording(tmp_path):
         stderr=subprocess.PIPE,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
     )
-    deadline = time.time() + 120
-    while time.time() < deadline and not (out / "run.mcap").exists():
-        time.sleep(0.05)
-    time.sleep(2.0)  # well into the search
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not (out / "run.mcap").exists():
+            time.sleep(0.05)
+        time.sleep(2.0)  # well into the search (it lasts over 10 s with its video at 2x)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == 130, err
     result = json.loads((out / "result.json").read_text())
     assert result["outcome"] == "interrupted" and not result["all_found"]

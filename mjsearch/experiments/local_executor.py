@@ -242,7 +242,7 @@ STOP_GRACE_S = 10.0
 
 def _stop(workers: list[_Worker]) -> None:
     """Stop the workers: their pipes closed (an idle one ends at once), then SIGTERM
-    (a full run ends as interrupted and closes its files), SIGKILL for a worker still
+    (a full or planar run ends as interrupted and closes its files), SIGKILL for a worker still
     alive after ``STOP_GRACE_S``."""
     for worker in workers:
         with contextlib.suppress(OSError):

@@ -54,7 +54,9 @@ FULL_RUN_COLUMNS = (
     "video",
     "video_speed",
 )
-"""Configuration fields that only a full run reads."""
+"""Configuration fields of the cameras and outputs, which the graph simulator does not
+read (full runs read them all; planar runs the camera's and, when they record, the
+outputs')."""
 CONFIG_COLUMNS = (
     "world",
     "sim",

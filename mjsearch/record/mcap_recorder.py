@@ -93,7 +93,7 @@ class Recorder:
         path: the ``.mcap`` file to create (its folder is created too).
         config: the run configuration (JSON-ready dict), stored in the metadata record.
         n_robots: team size ``N``; robots are ``robot_0`` … ``robot_{N-1}``.
-        world_xml: the compiled world MJCF, attached as ``world.xml``.
+        world_xml: the world MJCF (a full run's compiled one), attached as ``world.xml``.
         seed: the run's seed (metadata), if not already in ``config["seed"]``.
         camera: the robots' camera (all robots share the model), for calibration
             and the camera frames in ``/tf``; None if the run has no camera model

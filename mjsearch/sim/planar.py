@@ -373,9 +373,8 @@ def run_planar(
 
 
 def _recording(episode: PlanarEpisode, out_dir: Path, live: LiveView | None):
-    """The run's ``PlanarRecording`` into ``out_dir`` (made here unless the live
-    server cannot start: then a folder made here is removed)."""
-    from mjsearch.record.live import LiveServerError
+    """The run's ``PlanarRecording`` into ``out_dir`` (a folder made here is removed
+    again if the recording cannot open, e.g. the live server's port is taken)."""
     from mjsearch.sim.planar_recording import PlanarRecording
 
     config = episode.config
@@ -389,7 +388,7 @@ def _recording(episode: PlanarEpisode, out_dir: Path, live: LiveView | None):
             speed=config.video_speed,
             live=live,
         )
-    except LiveServerError:
+    except BaseException:  # e.g. LiveServerError: the port was taken meanwhile
         if fresh:
             shutil.rmtree(out_dir, ignore_errors=True)
         raise

@@ -187,9 +187,7 @@ class PlanarLaser:
         where nothing is within the laser's range), beam by beam from ``fan[0]``. For
         the recording only: the search casts just the beams that can mark something
         (:meth:`scan`), and this changes nothing it reads."""
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
-        return self.truth.ranges(origin, pose.yaw + self.fan, self.config.range_m)
+        return self.truth.ranges(_laser_origin(pose), pose.yaw + self.fan, self.config.range_m)
 
     @property
     def laser(self) -> Scan | None:
@@ -203,8 +201,7 @@ class PlanarLaser:
     def scan(self, t: float, pose: Pose) -> Scan | None:
         """The beams that point at an unknown thing within reach, cast now, less those
         whose hit is on the robot's map (marking passes them by); None if none is left."""
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        origin = np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
+        origin = _laser_origin(pose)
         beams, extent = self._beams_towards_unknown(origin, pose.yaw)
         if len(beams) == 0:
             return None
@@ -331,6 +328,12 @@ class PlanarLaser:
         off = _wrap(math.atan2(dy, dx) - yaw)
         half = math.asin(min(reach / d, 1.0))
         return abs(off) - 0.5 * self.config.fov_rad <= half + _ANGLE_EPS + 1e-6
+
+
+def _laser_origin(pose: Pose) -> np.ndarray:
+    """Where the laser of a robot at ``pose`` stands, world xy (m)."""
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    return np.array([pose.x + LASER_MOUNT_M * c, pose.y + LASER_MOUNT_M * s])
 
 
 def _no_beams(t: float, max_range: float) -> Scan:

@@ -8,7 +8,8 @@ panels. Per tick: ``/tf`` from the kinematic bodies (``base_link`` on the floor)
 a laser sweep when the laser swept (the whole fan cast on the true map for the
 recording: the search casts only the beams that can mark something), paths when
 planned, the marked map, and the coordinator's events, decisions and state.
-``/scene/world`` holds the world's walls and furniture and the run's unknown boxes;
+``/scene/world`` holds the world's walls and furniture and the boxes placed for the run
+(``--obstacles``);
 the attachment is the world file as written (no robots or targets are compiled in).
 """
 
@@ -69,8 +70,7 @@ class PlanarRecording(SearchRecording):
         """Log the state at sim time ``t`` (s)."""
         ep = self.episode
         self._log_coordinator(t)
-        poses = np.array([(b.x, b.y, b.yaw) for b in ep.bodies])
-        self.rec.log_tf_planar(t, poses)
+        self.rec.log_tf_planar(t, self._poses())
         for k, body in enumerate(ep.bodies):
             laser = body.sensors
             swept = laser.swept_at
@@ -81,6 +81,15 @@ class PlanarRecording(SearchRecording):
                 self.rec.log_scan(swept, k, ranges, start_angle=first, end_angle=last)
             self._log_path(t, k)
         self._log_marks(t)
+
+    def finish(self, result: dict) -> None:
+        """The robots where the run ended (they moved on after the last tick's call),
+        then the final state, before closing."""
+        self.rec.log_tf_planar(self._now(), self._poses())
+        super().finish(result)
+
+    def _poses(self) -> np.ndarray:
+        return np.array([(b.x, b.y, b.yaw) for b in self.episode.bodies])
 
     def _now(self) -> float:
         return float(self.episode.time)

@@ -5,7 +5,8 @@ robots' planned paths and the marks on their maps (design/RECORDING.md).
 :class:`SearchRecording` logs these from an episode's coordinator and navigators;
 the full run's ``EpisodeRecording`` (``sim/recording.py``) and the planar simulator's
 ``PlanarRecording`` (``sim/planar_recording.py``) add what their robots are made of:
-the transforms, the laser sweeps and (full run only) the camera frames.
+the transforms and the laser sweeps (a full run's camera frames reach the recorder
+from its sensing, ``sim/sensing.py``).
 """
 
 from __future__ import annotations
@@ -75,13 +76,19 @@ class SearchRecording:
     # ------------------------------------------------------------ lifecycle
     def __enter__(self):
         self.rec.__enter__()
-        ep = self.episode
-        self.rec.log_world(0.0, self._world_cuboids())
-        self.rec.set_regions(ep.world.region_ids, [r.boxes for r in ep.world.regions])
-        grid = ep.search.grid
-        self.rec.log_occupancy(0.0, grid.occupied, origin=grid.origin, resolution=grid.resolution)
-        self.rec.log_map(0.0, ep.coordinator.map.p)
-        self.rec.log_targets(0.0, self._targets())
+        try:  # closed again (MCAP, video, live server) if the start cannot be logged
+            ep = self.episode
+            self.rec.log_world(0.0, self._world_cuboids())
+            self.rec.set_regions(ep.world.region_ids, [r.boxes for r in ep.world.regions])
+            grid = ep.search.grid
+            self.rec.log_occupancy(
+                0.0, grid.occupied, origin=grid.origin, resolution=grid.resolution
+            )
+            self.rec.log_map(0.0, ep.coordinator.map.p)
+            self.rec.log_targets(0.0, self._targets())
+        except BaseException:
+            self.close()
+            raise
         return self
 
     def __exit__(self, *exc) -> None:

@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -257,3 +258,15 @@ def test_a_batch_keeps_a_planar_runs_recording(tmp_path):
     (row,) = read_rows(out / "runs.csv")
     files = sorted(p.name for p in (out / "runs" / row["key"]).iterdir())
     assert files == ["result.json", "run.mcap"]
+
+
+def test_a_worlds_own_unknown_obstacle_is_in_the_scene(tmp_path):
+    """``hand_two_rooms.xml`` has an ``obstacle/0`` box the robots' map leaves out: the
+    scene shows it with the run's obstacles, where the world file puts it."""
+    world = Path(__file__).parent / "data" / "hand_two_rooms.xml"
+    config = dataclasses.replace(CONFIG, world=str(world), obstacles=0, video=False)
+    run_planar(config, out_dir=tmp_path)
+    _, scene = readback.read_topics(tmp_path / "run.mcap")["/scene/world"][0]
+    (box,) = next(e["cubes"] for e in scene["entities"] if e["id"] == "obstacles")
+    assert (box["pose"]["position"]["x"], box["pose"]["position"]["y"]) == pytest.approx((5, 1))
+    assert box["size"]["x"] == pytest.approx(0.4)

@@ -8,8 +8,8 @@ panels. Per tick: ``/tf`` from the kinematic bodies (``base_link`` on the floor)
 a laser sweep when the laser swept (the whole fan cast on the true map for the
 recording: the search casts only the beams that can mark something), paths when
 planned, the marked map, and the coordinator's events, decisions and state.
-``/scene/world`` holds the world's walls and furniture and the boxes placed for the run
-(``--obstacles``);
+``/scene/world`` holds the world's walls, furniture and own unknown obstacles and the
+boxes placed for the run (``--obstacles``);
 the attachment is the world file as written (no robots or targets are compiled in).
 """
 
@@ -99,7 +99,8 @@ class PlanarRecording(SearchRecording):
         model = ep.world.model
         data = mujoco.MjData(model)
         mujoco.mj_kinematics(model, data)
-        groups = world_cuboids(model, data, ep.world.obstacle_geoms)
+        world = ep.world
+        groups = world_cuboids(model, data, world.obstacle_geoms, world.unknown_obstacle_geoms)
         for k, (x, y, hx, hy, yaw) in enumerate(ep.obstacles):
             groups["obstacles"].append(
                 Cuboid(

@@ -113,7 +113,8 @@ class EpisodeRecording(SearchRecording):
     def _world_cuboids(self) -> dict[str, list[Cuboid]]:
         ep = self.episode
         model, data = ep.model, ep.data
-        groups = world_cuboids(model, data, ep.world.obstacle_geoms)
+        world = ep.world
+        groups = world_cuboids(model, data, world.obstacle_geoms, world.unknown_obstacle_geoms)
         for k in range(len(ep.obstacles)):
             g = model.geom(f"obstacle/{k}").id
             groups["obstacles"].append(geom_cuboid(model, data, g))

@@ -211,14 +211,19 @@ def describe(event: dict, region_ids) -> str:
     return f"{kind.replace('_', ' ')}{where}{note}"
 
 
-def world_cuboids(model: mujoco.MjModel, data: mujoco.MjData, geoms) -> dict[str, list[Cuboid]]:
-    """The box ``geoms`` of ``model`` (posed in ``data``) as ``/scene/world`` groups:
-    ``walls`` (named ``wall…``) and ``furniture``, with an empty ``obstacles``."""
+def world_cuboids(
+    model: mujoco.MjModel, data: mujoco.MjData, geoms, unknown=()
+) -> dict[str, list[Cuboid]]:
+    """The box geoms of ``model`` (posed in ``data``) as ``/scene/world`` groups: of
+    ``geoms``, ``walls`` (named ``wall…``) and ``furniture``; ``unknown`` (the world's
+    own obstacles that the robots' map leaves out) in ``obstacles``."""
     groups: dict[str, list[Cuboid]] = {"walls": [], "furniture": [], "obstacles": []}
-    for g in geoms:
+    boxes = [(g, None) for g in geoms] + [(g, "obstacles") for g in unknown]
+    for g, group in boxes:
         if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_BOX:
             continue
-        group = "walls" if model.geom(g).name.startswith("wall") else "furniture"
+        if group is None:
+            group = "walls" if model.geom(g).name.startswith("wall") else "furniture"
         groups[group].append(geom_cuboid(model, data, g))
     return groups
 

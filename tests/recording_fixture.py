@@ -12,6 +12,7 @@ from typing import Any
 import imageio_ffmpeg
 import numpy as np
 
+from mjsearch.record import readback
 from mjsearch.record.mcap_file import RecordListener
 from mjsearch.record.mcap_recorder import CameraSpec, Cuboid, Recorder, TargetMark
 
@@ -155,6 +156,19 @@ def demo_run(
                     targets_total=len(targets),
                 )
     return Path(path)
+
+
+def assert_sim_time_stamps(topics: dict, end_s: float, epoch_ns: int) -> None:
+    """Every topic of a run read back (``readback.read_topics``) in log-time order,
+    within sim time [0, ``end_s`` + 1 s] after ``epoch_ns``, and every stamp a message
+    carries equal to its log time."""
+    end = epoch_ns + (end_s + 1.0) * 1e9
+    for topic, msgs in topics.items():
+        times = [t for t, _ in msgs]
+        assert times == sorted(times), topic
+        assert epoch_ns <= times[0] and times[-1] <= end, topic
+        for t, msg in msgs:
+            assert all(s == t for s in readback.message_stamps(msg, epoch_ns)), topic
 
 
 def probe(path: Path) -> str:

@@ -15,6 +15,7 @@ import imageio_ffmpeg
 import mujoco
 import numpy as np
 import pytest
+from recording_fixture import assert_sim_time_stamps
 
 from mjsearch.cli import main
 from mjsearch.planning.strategies import StrategyConfig
@@ -103,13 +104,7 @@ def test_mcap_has_every_topic_with_its_schema(office_run):
 
 def test_mcap_times_are_sim_time_and_match_the_message_stamps(topics, office_run):
     _, result = office_run
-    end = DEFAULT_EPOCH_NS + (result["end_time_s"] + 1.0) * 1e9
-    for topic, msgs in topics.items():
-        times = [t for t, _ in msgs]
-        assert times == sorted(times), topic
-        assert DEFAULT_EPOCH_NS <= times[0] and times[-1] <= end, topic
-        for t, msg in msgs:
-            assert all(s == t for s in readback.message_stamps(msg, DEFAULT_EPOCH_NS)), topic
+    assert_sim_time_stamps(topics, result["end_time_s"], DEFAULT_EPOCH_NS)
 
 
 def test_every_image_has_calibration_and_annotations(topics):

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from recording_fixture import differing_frames, video_frames
+from recording_fixture import assert_sim_time_stamps, differing_frames, video_frames
 
 from mjsearch.cli import main
 from mjsearch.experiments.batch import run_batch
@@ -101,13 +101,7 @@ def test_mcap_has_a_full_runs_topics_but_the_cameras(planar_run):
 
 def test_times_are_sim_time_and_match_the_stamps(topics, planar_run):
     _, result = planar_run
-    end = DEFAULT_EPOCH_NS + (result["end_time_s"] + 1.0) * 1e9
-    for topic, msgs in topics.items():
-        times = [t for t, _ in msgs]
-        assert times == sorted(times), topic
-        assert DEFAULT_EPOCH_NS <= times[0] and times[-1] <= end, topic
-        for t, msg in msgs:
-            assert all(s == t for s in readback.message_stamps(msg, DEFAULT_EPOCH_NS)), topic
+    assert_sim_time_stamps(topics, result["end_time_s"], DEFAULT_EPOCH_NS)
 
 
 def test_every_laser_sweep_is_the_whole_fan_on_the_true_map(topics, planar_run):

@@ -3,9 +3,14 @@ and the frames of an MP4 as decoded by the bundled ffmpeg (``video_frames``)."""
 
 from __future__ import annotations
 
+import json
 import math
+import os
 import re
+import signal
 import subprocess
+import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -169,6 +174,40 @@ def assert_sim_time_stamps(topics: dict, end_s: float, epoch_ns: int) -> None:
         assert epoch_ns <= times[0] and times[-1] <= end, topic
         for t, msg in msgs:
             assert all(s == t for s in readback.message_stamps(msg, epoch_ns)), topic
+
+
+def interrupt_run(args: list[str], out: Path, after_s: float) -> tuple[int, str]:
+    """``mjsearch ARGS --out OUT`` in a subprocess, sent SIGINT ``after_s`` s after its
+    ``run.mcap`` appears; its exit status and stderr (the process is always reaped)."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mjsearch.cli", *args, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not (out / "run.mcap").exists():
+            time.sleep(0.05)
+        time.sleep(after_s)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err.decode()
+
+
+def assert_interrupted_recording(out: Path) -> None:
+    """An interrupted run's folder: its result says so, and its complete MCAP holds
+    the search so far and ends on an ``interrupted`` state."""
+    result = json.loads((out / "result.json").read_text())
+    assert result["outcome"] == "interrupted" and not result["all_found"]
+    assert readback.is_complete(out / "run.mcap")
+    topics = readback.read_topics(out / "run.mcap")
+    assert len(topics["/tf"]) > 10
+    assert topics["/search/state"][-1][1]["event"] == "interrupted"
 
 
 def probe(path: Path) -> str:

@@ -4,18 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
-import signal
 import subprocess
-import sys
-import time
 from pathlib import Path
 
 import imageio_ffmpeg
 import mujoco
 import numpy as np
 import pytest
-from recording_fixture import assert_sim_time_stamps
+from recording_fixture import assert_interrupted_recording, assert_sim_time_stamps, interrupt_run
 
 from mjsearch.cli import main
 from mjsearch.planning.strategies import StrategyConfig
@@ -191,37 +187,10 @@ def test_three_robots_do_not_wait_for_each_other_forever(tmp_path):
 
 def test_interrupted_run_keeps_what_it_recorded(tmp_path):
     out = tmp_path / "run"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "mjsearch.cli",
-            "run",
-            "--world",
-            "office_25",
-            "--seed",
-            "1",
-            "--no-video",
-            "--out",
-            str(out),
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-    )
-    deadline = time.time() + 120
-    while time.time() < deadline and not (out / "run.mcap").exists():
-        time.sleep(0.2)
-    time.sleep(3.0)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
-    result = json.loads((out / "result.json").read_text())
-    assert result["outcome"] == "interrupted" and not result["all_found"]
-    assert readback.is_complete(out / "run.mcap")
-    topics = readback.read_topics(out / "run.mcap")
-    assert len(topics["/tf"]) > 10
-    assert topics["/search/state"][-1][1]["event"] == "interrupted"
+    args = ["run", "--world", "office_25", "--seed", "1", "--no-video"]
+    returncode, err = interrupt_run(args, out, after_s=3.0)
+    assert returncode == 130, err
+    assert_interrupted_recording(out)
 
 
 def test_touches_are_counted_once_each():

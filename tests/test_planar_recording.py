@@ -7,16 +7,17 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from recording_fixture import assert_sim_time_stamps, differing_frames, video_frames
+from recording_fixture import (
+    assert_interrupted_recording,
+    assert_sim_time_stamps,
+    differing_frames,
+    interrupt_run,
+    video_frames,
+)
 
 from mjsearch.cli import main
 from mjsearch.experiments.batch import run_batch
@@ -191,30 +192,10 @@ def test_an_interrupted_run_keeps_its_recording(tmp_path):
     MCAP whose last state says so (the video closed too)."""
     out = tmp_path / "run"
     command = ["run", "--sim", "planar", "--world", "office_40", "--seed", "1"]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "mjsearch.cli", *command, "--video-speed", "2", "--out", str(out)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-    )
-    try:
-        deadline = time.time() + 120
-        while time.time() < deadline and not (out / "run.mcap").exists():
-            time.sleep(0.05)
-        time.sleep(2.0)  # well into the search (it lasts over 10 s with its video at 2x)
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 130, err
-    result = json.loads((out / "result.json").read_text())
-    assert result["outcome"] == "interrupted" and not result["all_found"]
-    assert readback.is_complete(out / "run.mcap")
-    topics = readback.read_topics(out / "run.mcap")
-    assert len(topics["/tf"]) > 10
-    assert topics["/search/state"][-1][1]["event"] == "interrupted"
+    # Well into the search: it lasts over 10 s with its video at 2x.
+    returncode, err = interrupt_run([*command, "--video-speed", "2"], out, after_s=2.0)
+    assert returncode == 130, err
+    assert_interrupted_recording(out)
     assert len(video_frames(out / "video.mp4")) > 1
 
 

@@ -143,12 +143,12 @@ class PlanarLaser:
         reach_m: float,
     ) -> None:
         self.truth = truth
-        self.unknown = np.asarray(unknown, float).reshape(-1, 3)
+        # (x, y, radius) of each thing as floats: read one at a time, per scan.
+        self._things = [tuple(map(float, row)) for row in np.asarray(unknown, float).reshape(-1, 3)]
         self.outlines = list(outlines)
         self.own_map: OwnMap | None = None  # the robot's map, set once it exists
-        self._settled = [False] * len(self.unknown)  # outline all on the map
-        self._checked = [-1] * len(self.unknown)  # the map version it was checked at
-        self._things = [tuple(map(float, row)) for row in self.unknown]
+        self._settled = [False] * len(self._things)  # outline all on the map
+        self._checked = [-1] * len(self._things)  # the map version it was checked at
         self.config = config
         self.reach_m = reach_m
         self.fan = np.linspace(-0.5, 0.5, config.beams) * config.fov_rad

@@ -8,10 +8,11 @@ with status 2. Anything else is a bug: it keeps its traceback (exit status 1).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import mjsearch  # noqa: F401  (selects the EGL backend before MuJoCo loads GL)
@@ -317,42 +318,41 @@ def _run(args: argparse.Namespace) -> int:
         print(f"wrote {path}")
         return 130 if result["outcome"] == "interrupted" else 0
     if config.sim == "planar":
-        result = _run_fast_interruptible(config, out, live)
+        with _serving(live):
+            result = _run_fast_interruptible(config, out, live)
         write_result(result, out)
     else:
         from mjsearch.gl import check_gl
+        from mjsearch.sim.full_run import run_full
 
         check_gl()
-        result = _run_full(config, out, live)
+        with _serving(live):
+            result = run_full(config, out, progress=True, live=live)
     print(summary_line(result))
     files = ", ".join(p.name for p in sorted(out.iterdir()) if p.is_file())
     print(f"wrote {out}/ ({files})")
     return 130 if result["outcome"] == "interrupted" else 0
 
 
-def _run_full(config, out: Path, live) -> dict:
-    """``run_full`` with its progress on stderr; a live server that cannot start (its port
-    taken since :func:`_live_view` checked it) is a ``UserError``."""
-    from mjsearch.sim.full_run import run_full
-
+@contextlib.contextmanager
+def _serving(live) -> Iterator[None]:
+    """Around a run served with ``live`` (None: nothing): where and how fast it is
+    served, on stderr, and a live server that cannot start (its port taken since
+    :func:`_live_view` checked it) as a ``UserError``."""
     if live is None:
-        return run_full(config, out, progress=True)
+        yield
+        return
     from mjsearch.record.live import LiveServerError
 
-    _announce(live)
-    try:
-        return run_full(config, out, progress=True, live=live)
-    except LiveServerError as exc:
-        raise UserError(str(exc)) from None
-
-
-def _announce(live) -> None:
-    """Where and how fast ``live`` serves the run, on stderr."""
     print(
         f"mjsearch: live view at {live.url} once the run has started, {live.speed:g}x real "
         "time (Foxglove: Open connection → Foxglove WebSocket)",
         file=sys.stderr,
     )
+    try:
+        yield
+    except LiveServerError as exc:
+        raise UserError(str(exc)) from None
 
 
 _LIVE_OPTIONS = ("live_port", "live_speed", "live_host")
@@ -396,9 +396,7 @@ def _live_view(args: argparse.Namespace, config):
 
 def _run_fast_interruptible(config, out: Path | None = None, live=None) -> dict:
     """``run_graph``, or ``run_planar`` with its outputs in ``out`` (served with
-    ``live``); Ctrl-C or SIGTERM gives an ``interrupted`` result with its stage, and a
-    live server that cannot start (its port taken since :func:`_live_view` checked it)
-    is a ``UserError``."""
+    ``live``); Ctrl-C or SIGTERM gives an ``interrupted`` result with its stage."""
     import functools
 
     from mjsearch.signals import StopRequest
@@ -408,22 +406,13 @@ def _run_fast_interruptible(config, out: Path | None = None, live=None) -> dict:
         from mjsearch.sim.planar import run_planar
 
         run = functools.partial(run_planar, out_dir=out, live=live)
-        if live is not None:
-            _announce(live)
     else:
         from mjsearch.sim.runner import run_graph as run
 
-    served: tuple[type[Exception], ...] = ()  # a live server's start-up failure
-    if live is not None:
-        from mjsearch.record.live import LiveServerError
-
-        served = (LiveServerError,)
     start, startup = time.perf_counter(), Startup()
     try:
         with StopRequest(interrupting=True):
             return run(config, startup)
-    except served as exc:
-        raise UserError(str(exc)) from None
     except KeyboardInterrupt:
         return interrupted_result(
             config=config,

@@ -347,10 +347,12 @@ def run_planar(
     startup = startup or Startup()
     with StopRequest(interrupting=True) as stop, contextlib.ExitStack() as stack:
         episode = PlanarEpisode(config, startup)
-        observers: list = []
+        observers: list[Callable[[float], None]] = []
+        recording = None
         if out_dir is not None and (config.record or config.video):
             startup.stage = "opening the outputs"
-            observers.append(stack.enter_context(_recording(episode, Path(out_dir), live)))
+            recording = stack.enter_context(_recording(episode, Path(out_dir), live))
+            observers.append(recording)
         if live is not None:
             from mjsearch.record.live import Pacer
 
@@ -367,8 +369,8 @@ def run_planar(
             wall_time_s=time.perf_counter() - start,
             extra=_extra(episode),
         )
-        for observer in observers:
-            getattr(observer, "finish", lambda r: None)(result)
+        if recording is not None:
+            recording.finish(result)
     return result
 
 

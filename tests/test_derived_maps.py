@@ -361,6 +361,8 @@ def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> Non
 
 
 def _same_subgoal_tables(whole: wf._GridIndex, derived: wf._GridIndex) -> None:
+    for index in (whole, derived):  # a whole field's layout waits for the first field
+        index._whole_field_layout()
     a, b = whole.subgoals, derived.subgoals
     np.testing.assert_array_equal(a.mask, b.mask)
     np.testing.assert_array_equal(a.sub_id, b.sub_id)
@@ -395,6 +397,7 @@ def test_subgoal_tables_derived_from_the_last_maps_are_those_of_a_rebuild(seed) 
     free = GridMap((0.0, 0.0), RES, office_like(seed), 0.2).free.copy()
     last = wf._GridIndex(free)
     last.prepare()
+    last._whole_field_layout()  # so that the first derived map derives its layout too
     derived_count = 0
     for step in range(6):
         free = close_patches(free, rng, 1 if step % 3 else 2)

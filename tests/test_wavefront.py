@@ -26,6 +26,7 @@ from mjsearch.planning.wavefront import (
     distance_field,
     extract_path,
     line_of_sight,
+    path_lengths,
     plan_path,
     simplify_path,
 )
@@ -216,6 +217,72 @@ def test_certificate_rejects_a_wrong_field() -> None:
     cell = (9 + 1) * index.Wp + 5 + 1  # (9, 5), free
     dist[cell] += 0.5  # too high: its downhill neighbour is now 1.5 below
     assert not index._certified(dist)
+
+
+# -- path lengths to a few cells --------------------------------------------------
+def test_path_lengths_are_the_field_at_those_cells() -> None:
+    cells = np.argwhere(np.ones(ROOMS.shape, dtype=bool))  # blocked ones too
+    for start in [(0, 0), (9, 19), (4, 12), (7, 11)]:
+        got = path_lengths(ROOMS, start, cells, 0.05)
+        ref = reference_field(ROOMS, start, 0.05)[cells[:, 0], cells[:, 1]]
+        assert_field_equal(got, ref)
+
+
+def test_path_lengths_on_a_large_map_match_its_field() -> None:
+    """Through the per-map cache, on a map prepared by a whole field first and on one
+    prepared for path lengths alone (the field after it builds its scan layout)."""
+    rng = np.random.default_rng(5)
+    free = np.ones((260, 260), dtype=bool)
+    for _ in range(60):
+        r, c = rng.integers(0, 250, size=2)
+        free[r : r + rng.integers(2, 30), c : c + rng.integers(2, 8)] = False
+    free[100:102, :] = False
+    free[100:102, 120:140] = True  # a door
+    free[200:212, 200:212] = False
+    free[202:210, 202:210] = True  # a closed room: unreachable from outside
+    cells = np.argwhere(free)
+    picks = np.vstack([cells[rng.integers(len(cells), size=300)], [[205, 205], [201, 201]]])
+    cells = cells[~((cells >= 200) & (cells < 212)).all(axis=1)]  # starts outside the room
+    for k, first in enumerate(("field", "lengths")):
+        grid = free.copy()
+        grid[5 + k, 5] = False  # another map for each order
+        start = tuple(int(v) for v in cells[rng.integers(len(cells))])
+        if first == "lengths":
+            got = path_lengths(grid, start, picks)
+            whole = distance_field(grid, start)
+        else:
+            whole = distance_field(grid, start)
+            got = path_lengths(grid, start, picks)
+        ref = whole[picks[:, 0], picks[:, 1]]
+        np.testing.assert_array_equal(np.isinf(got), np.isinf(ref))
+        np.testing.assert_allclose(got, ref, rtol=1e-11)
+        assert np.isinf(got[-2:]).all()  # in the closed room, on its wall
+        assert np.isfinite(got[:-2][picks[:-2, 0] < 100]).any()  # both sides of the wall
+        assert np.isfinite(got[:-2][picks[:-2, 0] > 101]).any()
+
+
+def test_path_lengths_by_dijkstra_when_subgoals_do_not_pay(monkeypatch) -> None:
+    monkeypatch.setattr(wf, "_MAX_SUBGOALS", 0)
+    cells = np.argwhere(ROOMS)
+    got = path_lengths(ROOMS, (9, 0), cells)
+    assert_field_equal(got, reference_field(ROOMS, (9, 0))[cells[:, 0], cells[:, 1]])
+
+
+def test_path_lengths_inf_at_blocked_and_unreachable_cells_and_bad_cells_raise() -> None:
+    free = grid(
+        """
+        ..#..
+        ..#..
+        ..#..
+        """
+    )
+    got = path_lengths(free, (1, 0), np.array([[1, 1], [1, 2], [1, 4], [0, 0]]), 0.5)
+    np.testing.assert_array_equal(got, [0.5, np.inf, np.inf, 0.5])
+    assert path_lengths(free, (1, 0), np.zeros((0, 2), dtype=int)).shape == (0,)
+    with pytest.raises(OutsideMap, match=r"cell \(3, 0\) is outside"):
+        path_lengths(free, (1, 0), np.array([[0, 0], [3, 0]]))
+    with pytest.raises(GoalOccupied):
+        path_lengths(free, (1, 2), np.array([[0, 0]]))
 
 
 # -- paths ------------------------------------------------------------------------
@@ -504,6 +571,16 @@ def test_property_field_equals_scipy(case) -> None:
     with mock.patch.object(wf._GridIndex, "dijkstra_field", side_effect=AssertionError):
         got = distance_field(free, goal, 0.05)
     assert_field_equal(got, reference_field(free, goal, 0.05))
+
+
+@PROPERTY
+@given(grids_and_cells())
+def test_property_path_lengths_equal_scipy(case) -> None:
+    free, start, _ = case
+    cells = np.argwhere(np.ones(free.shape, dtype=bool))
+    with mock.patch.object(wf._GridIndex, "dijkstra_field", side_effect=AssertionError):
+        got = path_lengths(free, start, cells, 0.05)
+    assert_field_equal(got, reference_field(free, start, 0.05)[cells[:, 0], cells[:, 1]])
 
 
 @PROPERTY

@@ -44,6 +44,13 @@ Eight-Neighbor Grids", ICAPS 2013:
    ~1e-9 cells). A field that fails (never observed) is recomputed by Dijkstra
    over the whole grid graph, which is also what the clearance cost uses.
 
+Path lengths from one cell to a few others (``path_lengths``: a robot's travel to the
+region entries) take steps 1–2 and, per cell, the least seeded value along its own row
+and column run plus the straight distance, instead of step 3's scans of the whole
+grid. Step 4 needs the whole field, so these values have no certificate; they rest on
+step 3's claim, which every certified field so far has borne out, and the property
+tests check them against Dijkstra.
+
 On a 600 × 1000-cell office grid (5 cm cells) this takes ~15 ms per goal, against
 ~68 ms for SciPy's Dijkstra on a prebuilt graph and ~105 ms from scratch, plus
 ~120 ms once per map (``scripts/benchmarks/wavefront.py``); on office_40
@@ -78,6 +85,7 @@ __all__ = [
     "distance_field",
     "extract_path",
     "line_of_sight",
+    "path_lengths",
     "plan_path",
     "simplify_path",
 ]
@@ -613,6 +621,8 @@ class _GridIndex(_PaddedGrid):
         # Too small for the per-map cache: built for one plan and dropped after it.
         self.transient = free.size < _CACHE_MIN_CELLS
         self._ready = False  # the subgoal machinery, built on the first field()
+        self.scan: _ScanLayout | None = None  # a whole field's, built on the first field()
+        self._layout_base: weakref.ref | None = None  # the map the subgoals came from
         self._full: MoveGraph | None = None
         self._weights: dict[tuple, ClearanceWeights] = {}
         self._lock = threading.Lock()
@@ -647,23 +657,33 @@ class _GridIndex(_PaddedGrid):
         return best
 
     def prepare(self, base: _GridIndex | None = None) -> None:
-        """Build what ``field`` needs (subgoals, their graph and rays, scan offsets);
+        """Build what ``field`` and ``distances_to`` need (subgoals, their graph and rays);
         from ``base``'s subgoals, if given (a prepared map whose free cells hold
-        these: see ``_SubgoalGraph._derive``)."""
+        these: see ``_SubgoalGraph._derive``). A whole field's scan layout waits for
+        the first ``field`` (see ``_whole_field_layout``)."""
         with self._lock:
             if self._ready:
                 return
             self.subgoals = _SubgoalGraph(self, None if base is None else base.subgoals)
             self.use_subgoals = self.subgoals.usable
-            if self.use_subgoals:
-                # With no corner cutting a diagonal move implies a 4-connected detour,
-                # so the components of the move graph are the 4-connected ones (0: blocked).
-                self.labels = ndimage.label(self.free2)[0]
-                changed = self.subgoals.changed  # None unless derived from base's
-                self.scan = _ScanLayout(
-                    self, self.subgoals.max_dist, base.scan if changed else None, changed
-                )
+            if self.use_subgoals and self.subgoals.changed is not None:
+                self._layout_base = weakref.ref(base)
             self._ready = True
+
+    def _whole_field_layout(self) -> None:
+        """Build the components and scan layout of a whole field (after ``prepare``):
+        from the layout of the map the subgoals were derived from, if it has one."""
+        with self._lock:
+            if self.scan is not None:
+                return
+            # With no corner cutting a diagonal move implies a 4-connected detour,
+            # so the components of the move graph are the 4-connected ones (0: blocked).
+            self.labels = ndimage.label(self.free2)[0]
+            base = None if self._layout_base is None else self._layout_base()
+            base_scan = None if base is None else base.scan
+            changed = self.subgoals.changed if base_scan is not None else None
+            self.scan = _ScanLayout(self, self.subgoals.max_dist, base_scan, changed)
+            self._layout_base = None
 
     @property
     def sub(self) -> np.ndarray:
@@ -682,6 +702,7 @@ class _GridIndex(_PaddedGrid):
             self.prepare(_INDEXES.prepared_base(self))
         if not self.use_subgoals:
             return self.dijkstra_field(fg)
+        self._whole_field_layout()
         dist = self.subgoals.seeded_field(fg)
         d2 = dist[: self.N].reshape(self.Hp, self.Wp)
         # Only the goal's component can be reached.
@@ -689,6 +710,43 @@ class _GridIndex(_PaddedGrid):
         if not self._certified(dist):
             return self.dijkstra_field(fg)
         return d2
+
+    def distances_to(self, start: Cell, cells: np.ndarray) -> np.ndarray:
+        """Exact distances (cells) from ``start`` to each of ``cells`` (``(n, 2)``
+        int, unpadded), without the whole field: ``field(start)`` there, to rounding.
+
+        ``field`` spreads the seeds (``_SubgoalGraph.seeded_field``) along whole rows,
+        then whole columns. Every cell's distance is that of a seed plus a free
+        diagonal-first path from it, whose straight part lies in the cell's own row
+        or column run, and the seeds' diagonal rays hold the diagonal parts. So a
+        cell's distance is the least of ``seeded + |offset|`` over its row run and
+        its column run: one row and one column per cell, not the grid. The sums are
+        rounded once, not through ``_scan``'s offsets: they may differ from
+        ``field``'s in the last bits (relative 1e-12 at most, measured).
+        """
+        cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        rows, cols = cells[:, 0] + 1, cells[:, 1] + 1
+        fg = (start[0] + 1) * self.Wp + start[1] + 1
+        if not self._ready:
+            self.prepare(_INDEXES.prepared_base(self))
+        if not self.use_subgoals:
+            return self.dijkstra_field(fg)[rows, cols]
+        seeded = self.subgoals.seeded_field(fg)[: self.N].reshape(self.Hp, self.Wp)
+        free = self.free2
+        out = np.full(len(cells), np.inf)
+        for d, f, at, n in (
+            (seeded[rows], free[rows], cols, self.Wp),  # each cell's row
+            (seeded[:, cols].T, free[:, cols].T, rows, self.Hp),  # its column
+        ):
+            pos = np.arange(n)[None, :]
+            here = at[:, None]
+            before = np.where(~f & (pos < here), pos, -1).max(axis=1, keepdims=True)
+            after = np.where(~f & (pos > here), pos, n).min(axis=1, keepdims=True)
+            run = (pos > before) & (pos < after)  # the cell's free run
+            d = np.where(run, d + np.abs(pos - here), np.inf)
+            np.minimum(out, d.min(axis=1), out=out)
+        out[~free[rows, cols]] = np.inf
+        return out
 
     def _certified(self, dist: np.ndarray) -> bool:
         """Whether ``|d(a) − d(b)| ≤ step + tol`` for every allowed move."""
@@ -914,6 +972,39 @@ def distance_field(
     if limit is not None:
         field[field > limit] = np.inf
     return field
+
+
+def path_lengths(
+    free: np.ndarray, start: Sequence[int], cells: np.ndarray, cell_size: float = 1.0
+) -> np.ndarray:
+    """Shortest path length from ``start`` to each of ``cells`` over 8-connected moves.
+
+    What ``distance_field(free, start, cell_size)[cells[:, 0], cells[:, 1]]`` holds
+    (moves are symmetric: from ``start`` or to it), to floating-point rounding (the
+    sums are made in another order: relative 1e-12 at most), at a fraction of its
+    cost: a few cells' rows and columns instead of the whole grid.
+
+    Args:
+        free: ``(rows, cols)`` bool, True where the robot may be (as ``distance_field``).
+        start: ``(row, col)`` start cell.
+        cells: ``(n, 2)`` int ``(row, col)`` cells of the grid.
+        cell_size: cell edge length, m.
+
+    Returns:
+        ``(n,)`` float, m (the unit of ``cell_size``); ``inf`` at blocked and
+        unreachable cells.
+
+    Raises:
+        OutsideMap: ``start`` or one of ``cells`` is outside the array.
+        GoalOccupied: ``start`` is not free.
+    """
+    free = _free_array(free)
+    s = _goal_cell(free, start, cell_size)
+    cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+    outside = (cells < 0).any(axis=1) | (cells >= free.shape).any(axis=1)
+    for cell in cells[outside][:1]:
+        _cell(cell, free.shape, "cell")  # raises OutsideMap
+    return _INDEXES.get(free).distances_to(s, cells) * cell_size
 
 
 def start_session(prepared: Sequence[np.ndarray] = ()) -> None:

@@ -7,16 +7,16 @@ import math
 import numpy as np
 
 from mjsearch.planning.regions import SNAP_RADIUS_M
-from mjsearch.planning.wavefront import distance_field
+from mjsearch.planning.wavefront import path_lengths
 from mjsearch.sim.search_world import SearchWorld
 
 
 class TeamTravel:
     """Called with no arguments: the ``(N, J)`` travel times of the team now (s).
 
-    A robot whose path an unknown obstacle has blocked (it replanned) gets one
-    distance field from its cell over its own map with its marks (moves are
-    symmetric, so it holds the path length to every entry); the others use the
+    A robot whose path an unknown obstacle has blocked (it replanned) gets the path
+    lengths from its cell to every entry over its own map with its marks (moves are
+    symmetric; ``path_lengths``, not a whole field); the others use the
     world's precomputed fields, since marks that never blocked a path do not change
     the shortest paths' lengths enough to matter for a decision. Either way a robot
     whose centre lies in its map's C-space band (open floor near a wall) is timed
@@ -36,7 +36,7 @@ class TeamTravel:
         self.scale = None if scale is None else [float(x) for x in scale]
         grid, plans = search.grid, self.tables.plans
         self._entry_cells = np.array([grid.world_to_cell(*p.entry) for p in plans])
-        self._fields: dict = {}  # (robot, replans, cell) → path lengths to the entries
+        self._fields: dict = {}  # (robot, replans, cell) → path lengths to the entries, m
 
     def __call__(self) -> np.ndarray:
         tables = self.tables
@@ -54,9 +54,8 @@ class TeamTravel:
             key = (k, navigator.replans, cell)  # the map as of the robot's last replan
             if key not in self._fields:
                 self._fields = {kk: v for kk, v in self._fields.items() if kk[0] != k}
-                entries = self._entry_cells
-                field = distance_field(grid.free, cell, grid.resolution)
-                self._fields[key] = field[entries[:, 0], entries[:, 1]]
+                lengths = path_lengths(grid.free, cell, self._entry_cells, grid.resolution)
+                self._fields[key] = lengths
             offset = math.dist((x, y), grid.cell_to_world(*cell))
             rows.append((self._fields[key] + offset) / tables.view.speed_mps)
         if self.scale is not None:  # robot k's own speed: nominal times × nominal / v_k

@@ -54,8 +54,8 @@ class TeamTravel:
             key = (k, navigator.replans, cell)  # the map as of the robot's last replan
             if key not in self._fields:
                 self._fields = {kk: v for kk, v in self._fields.items() if kk[0] != k}
-                lengths = path_lengths(grid.free, cell, self._entry_cells, grid.resolution)
-                self._fields[key] = lengths
+                entries = self._entry_cells
+                self._fields[key] = path_lengths(grid.free, cell, entries, grid.resolution)
             offset = math.dist((x, y), grid.cell_to_world(*cell))
             rows.append((self._fields[key] + offset) / tables.view.speed_mps)
         if self.scale is not None:  # robot k's own speed: nominal times × nominal / v_k

@@ -605,8 +605,9 @@ class _ScanLayout:
 
 class _GridIndex(_PaddedGrid):
     """Everything about one ``free`` array that does not depend on the goal: the
-    subgoal graph and scan layout (built on the first ``field``), the full move graph
-    and clearance weights (built on the first Dijkstra), behind one lock.
+    subgoal graph (built on the first ``field`` or ``distances_to``), a whole field's
+    scan layout (on the first ``field``), the full move graph and clearance weights (on
+    the first Dijkstra), behind one lock.
 
     An index may *adopt* a base: the index of a map whose free cells are these plus a
     few more (the robot's map before its laser's last marks). Then its move graph and
@@ -620,7 +621,7 @@ class _GridIndex(_PaddedGrid):
         super().__init__(free)
         # Too small for the per-map cache: built for one plan and dropped after it.
         self.transient = free.size < _CACHE_MIN_CELLS
-        self._ready = False  # the subgoal machinery, built on the first field()
+        self._ready = False  # the subgoal machinery, built on the first field or lengths
         self.scan: _ScanLayout | None = None  # a whole field's, built on the first field()
         self._layout_base: weakref.ref | None = None  # the map the subgoals came from
         self._full: MoveGraph | None = None
@@ -1002,8 +1003,8 @@ def path_lengths(
     s = _goal_cell(free, start, cell_size)
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
     outside = (cells < 0).any(axis=1) | (cells >= free.shape).any(axis=1)
-    for cell in cells[outside][:1]:
-        _cell(cell, free.shape, "cell")  # raises OutsideMap
+    if outside.any():
+        _cell(cells[outside][0], free.shape, "cell")  # raises OutsideMap
     return _INDEXES.get(free).distances_to(s, cells) * cell_size
 
 

@@ -69,7 +69,7 @@ class PlanarRecording(SearchRecording):
     def __call__(self, t: float) -> None:
         """Log the state at sim time ``t`` (s)."""
         ep = self.episode
-        self._log_coordinator(t)
+        self._log_coordinator()
         self.rec.log_tf_planar(t, self._poses())
         for k, body in enumerate(ep.bodies):
             laser = body.sensors

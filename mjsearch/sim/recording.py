@@ -88,7 +88,7 @@ class EpisodeRecording(SearchRecording):
         ep = self.episode
         data = ep.data
         t = float(data.time)
-        self._log_coordinator(snapshot.time)
+        self._log_coordinator()
         self.rec.log_tf(t, data.xpos[ep.bases], data.xquat[ep.bases])
         for k, navigator in enumerate(ep.navigators):
             scan = navigator.sensors.laser

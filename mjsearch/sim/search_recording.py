@@ -104,7 +104,7 @@ class SearchRecording:
     def finish(self, result: dict) -> None:
         """Log the final state (the result's outcome) before closing."""
         t = self._now()
-        self._log_coordinator(t)
+        self._log_coordinator()
         self._log_state(t, event=result["outcome"])
         self.rec.log_message(t, f"search ended: {result['outcome']}")
         self.close()
@@ -139,7 +139,9 @@ class SearchRecording:
                 t, grid.occupied, origin=grid.origin, resolution=grid.resolution, marked=marked
             )
 
-    def _log_coordinator(self, t_now: float) -> None:
+    def _log_coordinator(self) -> None:
+        """The coordinator's decisions and events since the last call, each at its own
+        time, with the map, targets and state that an event changes."""
         ep = self.episode
         coord = ep.coordinator
         for d in coord.decisions[self._decisions_seen :]:

@@ -145,3 +145,63 @@ def test_nearest_free_cell_of_a_point_in_the_band():
     assert grid.nearest_free(2.3, 1.04, 0.5) == (10, 24), "on the side of the wall it is on"
     assert grid.nearest_free(1.8, 1.04, 0.1) is None, "nothing within the radius"
     assert grid.nearest_free(-5.0, 1.0, 0.5) is None, "far off the map"
+
+
+def _random_sources(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    rows, cols = rng.integers(1, 70, size=2)
+    return rng.random((rows, cols)) < rng.uniform(0.0, 0.25)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_near_squared_is_the_distance_transform_within_its_reach(seed):
+    from scipy import ndimage
+
+    from mjsearch.planning.grid import near_squared
+
+    sources = _random_sources(seed)
+    reach = 1 + seed % 13
+    d2 = near_squared(sources, reach)
+    edt = ndimage.distance_transform_edt(~sources) if sources.any() else None
+    near = d2 <= reach * reach
+    if edt is not None:
+        # The same root of the same integer: equal bit for bit within the reach.
+        assert np.array_equal(np.sqrt(d2[near], dtype=float), edt[near])
+        assert (edt[~near] > reach).all()
+    else:
+        assert not near.any()
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_within_reach_answers_as_the_transform_does(seed):
+    from scipy import ndimage
+
+    from mjsearch.planning.grid import within_reach
+
+    sources = _random_sources(100 + seed)
+    sources[0, 0] = True
+    rng = np.random.default_rng(seed)
+    cell = float(rng.choice([0.05, 0.1, 0.037]))
+    radius = float(rng.uniform(0.0, 0.9))
+    expected = ndimage.distance_transform_edt(~sources) * cell <= radius
+    assert np.array_equal(within_reach(sources, radius, cell), expected)
+    # A radius on a cell-centre distance exactly: the comparison's rounding decides,
+    # as in the transform.
+    radius = 3 * cell
+    expected = ndimage.distance_transform_edt(~sources) * cell <= radius
+    assert np.array_equal(within_reach(sources, radius, cell), expected)
+
+
+def test_inflation_without_the_whole_clearance_is_the_same():
+    grid = load_world("office_10").grid(robot_radius=ROBOT_RADIUS_M)
+    fresh = GridMap(grid.origin, grid.resolution, grid.occupied, grid.inflation_radius)
+    blocked = fresh.blocked  # from the transform cut at the radius
+    assert "clearance" not in fresh.__dict__
+    assert np.array_equal(blocked, fresh.clearance <= fresh.inflation_radius)
+    # Derived for added obstacles, as a rebuild gives.
+    extra = np.zeros(grid.shape, dtype=bool)
+    extra[40:43, 60:62] = True
+    extra[-1, -1] = True
+    child = fresh.with_obstacles(extra)
+    rebuilt = GridMap(grid.origin, grid.resolution, grid.occupied | extra, grid.inflation_radius)
+    assert np.array_equal(child.blocked, rebuilt.clearance <= rebuilt.inflation_radius)

@@ -21,6 +21,7 @@ when a 4-connected path of free cells joins them (``components``).
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -86,8 +87,14 @@ class GridMap:
 
     @functools.cached_property
     def blocked(self) -> np.ndarray:
-        """Cells a robot centre may not occupy: within ``inflation_radius`` of an obstacle."""
-        blocked = self.clearance <= self.inflation_radius
+        """Cells a robot centre may not occupy: within ``inflation_radius`` of an obstacle
+        (``clearance <= inflation_radius``; from a transform that reaches that far only,
+        unless the whole ``clearance`` is at hand)."""
+        if "clearance" in self.__dict__:
+            blocked = self.clearance <= self.inflation_radius
+        else:
+            sources = np.pad(self.occupied, 1, constant_values=True)
+            blocked = within_reach(sources, self.inflation_radius, self.resolution)[1:-1, 1:-1]
         blocked.setflags(write=False)
         return blocked
 
@@ -137,9 +144,8 @@ class GridMap:
             max(int(rows.min()) - pad, 0) : min(int(rows.max()) + pad + 1, h),
             max(int(cols.min()) - pad, 0) : min(int(cols.max()) + pad + 1, w),
         ]
-        near = ndimage.distance_transform_edt(~new[win]) * self.resolution
         blocked = self.blocked.copy()
-        blocked[win] |= near <= self.inflation_radius
+        blocked[win] |= within_reach(new[win], self.inflation_radius, self.resolution)
         blocked.setflags(write=False)
         return blocked
 
@@ -244,9 +250,9 @@ def distance_near(
 ) -> np.ndarray | None:
     """Distance (cells) from each cell of ``free[rows, cols]`` to the nearest False cell
     of ``free`` (with ``border``, the cells just off the array count as False too), from
-    a distance transform of the window widened by ``pad`` cells: exact where that cell
-    lies within ``pad`` cells (it is then inside the widened window), larger elsewhere.
-    None when the widened window holds no False cell."""
+    the window widened by ``pad`` cells (``near_squared``): exact where that cell lies
+    within ``pad`` cells (it is then inside the widened window), above ``pad``
+    elsewhere. None when the widened window holds no False cell."""
     h, w = free.shape
     r0, r1, _ = rows.indices(h)
     c0, c1, _ = cols.indices(w)
@@ -259,9 +265,59 @@ def distance_near(
     crop = np.pad(free[top:bottom, left:right], edges, constant_values=False)
     if crop.all():
         return None
-    dist = ndimage.distance_transform_edt(crop)
     dr, dc = r0 - top + edges[0][0], c0 - left + edges[1][0]
-    return dist[dr : dr + r1 - r0, dc : dc + c1 - c0]
+    d2 = near_squared(~crop, pad)[dr : dr + r1 - r0, dc : dc + c1 - c0]
+    return np.sqrt(d2, dtype=float)
+
+
+def near_squared(sources: np.ndarray, reach: int) -> np.ndarray:
+    """Squared distance (cells², integers) from each cell of ``sources`` (bool, 2-D) to
+    its nearest True cell: exact where it is at most ``reach``², above ``reach``²
+    elsewhere (so too where there is no True cell).
+
+    SciPy's Euclidean distance transform cut at a reach: per row, the distance along the
+    row to the nearest source (two running extrema); then per cell the least
+    ``dr² + h²`` over the rows within ``reach`` above and below it, one of which holds
+    the nearest source if it is within reach. The root of it is
+    ``distance_transform_edt(~sources)`` bit for bit wherever that is at most
+    ``reach`` (the transform takes the root of the same integer), at a few times less
+    cost for the reaches that planning asks about (a robot's radius, a margin).
+    """
+    h, w = sources.shape
+    big = reach + 1
+    # Small integers are quicker: columns (less reach) ± the reach, and (reach + 1)²
+    # plus reach² must fit.
+    at = np.int16 if w + 2 * big < 2**15 else np.int64
+    kind = np.int16 if reach <= 120 else np.int64
+    idx = np.arange(w, dtype=at)
+    left = np.where(sources, idx, at(-big))
+    np.maximum.accumulate(left, axis=1, out=left)
+    right = np.where(sources[:, ::-1], idx[::-1], at(w + big))
+    np.minimum.accumulate(right, axis=1, out=right)
+    along = idx - left  # to the nearest source on the left, then either side
+    np.minimum(along, right[:, ::-1] - idx, out=along)
+    np.minimum(along, big, out=along)
+    h2 = along.astype(kind, copy=False)
+    h2 *= h2
+    d2 = h2.copy()
+    for dr in range(1, min(reach, h - 1) + 1):
+        off = kind(dr * dr)
+        np.minimum(d2[dr:], h2[:-dr] + off, out=d2[dr:])
+        np.minimum(d2[:-dr], h2[dr:] + off, out=d2[:-dr])
+    return d2
+
+
+def within_reach(sources: np.ndarray, radius: float, cell_size: float) -> np.ndarray:
+    """Per cell of ``sources`` (bool, 2-D): is it within ``radius`` (m) of a True cell,
+    cells of ``cell_size`` m? The answer of
+    ``distance_transform_edt(~sources) * cell_size <= radius``, bit for bit (the same
+    root of the same integer, times the same cell size), from ``near_squared``."""
+    reach = int(math.ceil(radius / cell_size)) + 1
+    squares = np.arange(reach * reach + 1)
+    inside = np.flatnonzero(np.sqrt(squares, dtype=float) * cell_size <= radius)
+    if len(inside) == 0:
+        return np.zeros(sources.shape, dtype=bool)
+    return near_squared(sources, reach) <= inside[-1]  # a prefix: the root is monotone
 
 
 def box_mask(

@@ -39,6 +39,8 @@ import numpy as np
 from scipy import ndimage
 from scipy.sparse import csr_array
 
+from mjsearch.planning.grid import near_squared
+
 
 class MoveGraph:
     """The 8-connected graph over the free cells of ``grid`` (built from scratch).
@@ -202,7 +204,7 @@ def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:
     # The penalty with a blank row and cell in front, so that every move's far end is
     # a slice of it.
     pad = grid.Wp + 1
-    _, penalty = _penalties(grid, clearance, cell_size, front=pad)
+    _, penalty = _penalties(grid, clearance, cell_size, front=pad, beyond=False)
     here = 1.0 + 0.5 * penalty[pad : pad + n]
     costs = np.empty((8, n))
     for k, (step, ln) in enumerate(grid.moves()):
@@ -215,11 +217,20 @@ def cell_cost_graph(grid, clearance, cell_size: float) -> csr_array:
     return csr_array((costs.T.ravel(), indices, indptr), shape=(n, n))
 
 
-def _penalties(grid, clearance, cell_size: float, front: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def _penalties(
+    grid, clearance, cell_size: float, front: int = 0, beyond: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
     """``(metres, penalty)`` of ``grid`` under ``clearance``: each padded cell's clearance
     ``(Hp, Wp)`` (m, 0 on non-free cells) and its penalty, flat over the padded cells
-    and their tail after ``front`` blank entries (0 on the border)."""
-    metres = ndimage.distance_transform_edt(grid.free2) * cell_size
+    and their tail after ``front`` blank entries (0 on the border). Not ``beyond``:
+    the clearances are exact only up to a cell past ``clearance.radius`` (above it
+    elsewhere, where the penalty is 0 all the same), from a transform that reaches no
+    farther (``grid.near_squared``)."""
+    if beyond:
+        metres = ndimage.distance_transform_edt(grid.free2) * cell_size
+    else:
+        reach = int(math.ceil(clearance.radius / cell_size)) + 1
+        metres = np.sqrt(near_squared(~grid.free2, reach), dtype=float) * cell_size
     penalty = np.zeros(front + grid.fp.size)
     p2 = penalty[front : front + grid.N].reshape(grid.Hp, grid.Wp)
     p2[1:-1, 1:-1] = clearance.penalty_of(metres[1:-1, 1:-1])

@@ -237,7 +237,9 @@ class TeamRules:
         if start is None:
             return None
         reach = distance_field(free, start, res)
-        ok = np.isfinite(reach) & (base.map.clearance >= cfg.stand_clearance_m)
+        need = cfg.stand_clearance_m
+        everywhere = slice(None), slice(None)
+        ok = np.isfinite(reach) & (base.map.clearance_in(*everywhere, need) >= need)
         keep_off = [np.asarray(positions).reshape(-1, 2)]
         keep_off += [densify(r, res, box=base.box()) for r in routes if len(r)]
         ok &= base.far_from(np.vstack(keep_off), cfg.evade_gap_m)

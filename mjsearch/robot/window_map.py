@@ -11,9 +11,8 @@ import hashlib
 import math
 
 import numpy as np
-from scipy import ndimage
 
-from mjsearch.planning.grid import GridMap, cell_centres
+from mjsearch.planning.grid import GridMap, cell_centres, within_reach
 from mjsearch.robot.polyline import densify
 from mjsearch.robot.route_planner import RoutePlanner, nearest_cell, waypoints
 
@@ -76,9 +75,9 @@ class WindowMap:
         inside = (rows >= 0) & (cols >= 0) & (rows < h) & (cols < w)
         if not inside.any():
             return np.ones((h, w), dtype=bool)
-        seeds = np.ones((h, w), dtype=bool)
-        seeds[rows[inside], cols[inside]] = False
-        return ndimage.distance_transform_edt(seeds) * res > radius
+        points = np.zeros((h, w), dtype=bool)
+        points[rows[inside], cols[inside]] = True
+        return ~within_reach(points, radius, res)
 
     def cell(self, x: float, y: float) -> tuple[int, int] | None:
         """The window cell of (x, y), or None outside the window."""

@@ -353,11 +353,122 @@ def test_fields_to_hinted_goals_on_the_lasting_map_are_kept_whole_there() -> Non
     assert len(lasting) == 1 and len(run_1) == 0
     run_2 = DistanceFieldCache(max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free)
     assert run_2.get(free, goal, RES, CLEARANCE, start=start) is field and lasting.hits == 1
-    # Another map (a robot's, with marks) keeps its fields in the run's own cache.
+    # Another map (a robot's, with marks) is searched toward the start from the
+    # lasting field, and that field is not kept; without a start it is kept whole in
+    # the run's own cache.
     marked = close_patches(free, rng, 2)
     assert marked[goal] and marked[start] and not np.array_equal(marked, free)
     run_2.get(marked, goal, RES, CLEARANCE, start=start)
+    assert run_2.searched_toward == 1 and len(run_2) == 0 and len(lasting) == 1
+    run_2.get(marked, goal, RES, CLEARANCE)
     assert len(run_2) == 1 and len(lasting) == 1
+
+
+def _read_cells(path: np.ndarray, shape) -> np.ndarray:
+    """The cells a path's extraction reads: the path and its eight neighbours."""
+    read = np.zeros(shape, dtype=bool)
+    read[path[:, 0], path[:, 1]] = True
+    return ndimage.binary_dilation(read, np.ones((3, 3), dtype=bool))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_field_searched_toward_the_start_gives_the_whole_fields_path(seed) -> None:
+    """On a robot's map (the prior's free cells less some marks), the field to a hinted
+    goal searched toward the start only, from the prior map's whole field, gives the
+    path the whole field gives; on the cells the path reads, below the start's cost,
+    it holds the whole field's numbers, and it searched far fewer cells. Where the
+    marks raise the start's cost past the slack, the cut field is computed instead,
+    with the same path."""
+    rng = np.random.default_rng(20 + seed)
+    free, cells = prepared_office(seed)
+    goals = [two_cells(cells, rng)[0] for _ in range(3)]
+    hints = {g: wf.distance_field(free, g, RES) for g in goals}
+    lasting = DistanceFieldCache(max_fields=4)
+    marked = close_patches(free, rng, 6)
+    toward = fell_back = 0
+    for _ in range(12):
+        goal = goals[int(rng.integers(len(goals)))]
+        start = two_cells(cells, rng)[1]
+        if not (marked[goal] and marked[start]):
+            continue
+        run = DistanceFieldCache(
+            max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free
+        )
+        whole = wf.distance_field(marked, goal, RES, CLEARANCE)
+        if not np.isfinite(whole[start]):
+            continue
+        field = run.get(marked, goal, RES, CLEARANCE, start=start)
+        path = extract_path(field, start)
+        np.testing.assert_array_equal(path, extract_path(whole, start))
+        if run.searched_toward:
+            toward += 1
+            # What the path reads below the start's cost is the whole field's.
+            below = _read_cells(path, free.shape) & (whole <= whole[start])
+            np.testing.assert_array_equal(field[below], whole[below])
+            assert (field[np.isfinite(field)] >= whole[np.isfinite(field)]).all()
+            assert np.isfinite(field).sum() < 0.8 * np.isfinite(whole).sum()
+        else:
+            fell_back += 1
+            assert len(run) == 1  # the cut field, kept
+    assert toward >= 3
+
+
+def test_a_detour_past_the_slack_falls_back_to_the_cut_field() -> None:
+    """A mark that closes the only door on the way: the start's cost on the marked map
+    is far above the prior's, the search toward the start gives up, and the cut field
+    (then the whole) gives the path."""
+    occ = np.zeros((200, 200), dtype=bool)
+    occ[:, :2] = occ[:, -2:] = occ[:2, :] = occ[-2:, :] = True
+    occ[98:102, :] = True
+    occ[98:102, 20:40] = False  # the near door
+    occ[98:102, 170:190] = False  # the far door
+    free = GridMap((0.0, 0.0), RES, occ, 0.2).free.copy()
+    wf.start_session([free])
+    goal, start = (30, 30), (170, 30)
+    hints = {goal: wf.distance_field(free, goal, RES)}
+    lasting = DistanceFieldCache(max_fields=2)
+    marked = free.copy()
+    marked[95:105, 15:45] = False  # the near door closed
+    run = DistanceFieldCache(max_fields=4, length_hints=hints, lasting=lasting, lasting_map=free)
+    field = run.get(marked, goal, RES, CLEARANCE, start=start)
+    assert run.searched_toward == 0 and len(run) == 1
+    whole = wf.distance_field(marked, goal, RES, CLEARANCE)
+    assert whole[start] > 2 * lasting.get(free, goal, RES, CLEARANCE)[start]
+    np.testing.assert_array_equal(extract_path(field, start), extract_path(whole, start))
+
+
+def test_the_search_toward_a_start_is_exact_within_its_reach() -> None:
+    """``dijkstra_toward``: the whole field's numbers wherever ``d + h`` is within the
+    limit, no lower elsewhere, ``inf`` off the cells searched; the map's costs are left
+    as they were (the cut moves are restored in the copy each search reuses)."""
+    rng = np.random.default_rng(5)
+    free, cells = prepared_office(5)
+    index = wf._INDEXES.get(free)
+    costs = index.clearance_weights(CLEARANCE, RES).copy()
+    for _ in range(6):
+        goal, start = two_cells(cells, rng)
+        metres = wf.distance_field(free, goal, RES, CLEARANCE)
+        whole = index.dijkstra_field(
+            (goal[0] + 1) * index.Wp + goal[1] + 1, index.clearance_weights(CLEARANCE, RES)
+        )[1:-1, 1:-1]  # cells, as the search gives them
+        np.testing.assert_array_equal(whole * RES, metres)
+        if not np.isfinite(whole[start]):
+            continue
+        limit = whole[start] * 1.1 + 6.0
+        fg = (goal[0] + 1) * index.Wp + goal[1] + 1
+        sf = (start[0] + 1) * index.Wp + start[1] + 1
+        lower = (metres / RES * 0.9).astype(np.float32)
+        got = index.dijkstra_toward(fg, sf, CLEARANCE, RES, limit, lower)[1:-1, 1:-1]
+        rr, cc = np.indices(free.shape)
+        dr, dc = np.abs(rr - start[0]), np.abs(cc - start[1])
+        h = (np.maximum(dr, dc) + (math.sqrt(2) - 1) * np.minimum(dr, dc)) * (1 - 1e-6)
+        exact = whole + h <= limit
+        np.testing.assert_array_equal(got[exact], whole[exact])
+        searched = np.isfinite(got)
+        assert (got[searched] >= whole[searched]).all()
+        assert not searched[lower + h > limit * (1 + 1e-5) + 1e-2].any()
+        assert searched.sum() < np.isfinite(whole).sum()
+    np.testing.assert_array_equal(index.clearance_weights(CLEARANCE, RES), costs)
 
 
 def _same_subgoal_tables(whole: wf._GridIndex, derived: wf._GridIndex) -> None:

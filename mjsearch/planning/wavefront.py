@@ -634,6 +634,7 @@ class _GridIndex(_PaddedGrid):
         self._took_over = False  # the base's move graph was taken over
         self._closed = np.zeros(0, dtype=np.int64)
         self.pinned = False  # a session's prepared map: never hands its arrays over
+        self._scratch: tuple[np.ndarray, np.ndarray] | None = None  # costs, and a copy
 
     def adopt(self, candidates: Sequence[_GridIndex]) -> None:
         """Take as base the candidate with a built move graph whose free cells hold
@@ -775,7 +776,7 @@ class _GridIndex(_PaddedGrid):
                     self._full = base_full.derive(self, self._closed, take_over=take)
                     if take:  # the base's graph and weights are this index's now
                         with base._lock:
-                            base._full, base._weights = None, {}
+                            base._full, base._weights, base._scratch = None, {}, None
                         self._took_over = True
                 else:
                     self._full = MoveGraph(self)
@@ -795,6 +796,80 @@ class _GridIndex(_PaddedGrid):
         out = np.full(self.N, np.inf)
         out[full.nodes] = d
         return out.reshape(self.Hp, self.Wp)
+
+    def dijkstra_toward(
+        self,
+        fg: int,
+        sf: int,
+        clearance: ClearanceCost,
+        cell_size: float,
+        limit: float,
+        lower: np.ndarray,
+    ) -> np.ndarray:
+        """``dijkstra_field(fg, clearance's weights, limit)`` searched over the cells that
+        may lie on a way to ``sf`` within ``limit`` only (padded ``(Hp, Wp)``, cells).
+
+        ``lower`` (unpadded, float32, cells) is at most the cost from ``fg`` to within
+        float32's rounding (the field to the same goal on a map whose free cells hold
+        these: its costs are no higher). Let ``h`` be the octile distance to ``sf``
+        less a millionth of it, at most the cost from there (a move costs its length or
+        more). The cells searched are the free ones with ``lower + octile ≤ limit`` (in
+        float32, with room for its rounding: a few more, never fewer), so they hold
+        every cell with ``d(v) + h(v) ≤ limit`` and every cell on its way from
+        ``fg``, where ``d + h`` is no larger. The distances are exact there; elsewhere
+        among the cells searched they are no lower than exact; off them ``inf``.
+
+        Dijkstra runs on the whole graph with the moves out of the searched cells cut:
+        ``inf`` in a copy of the costs, kept for the next search, restored after."""
+        full = self._full_graph()
+        costs = self.clearance_weights(clearance, cell_size)
+        Hp, Wp = self.Hp, self.Wp
+        (sr, sc), (gr, gc) = divmod(sf, Wp), divmod(fg, Wp)
+        # Every searched cell is within ``limit`` moves of both ends (the padding ring
+        # holds no free cell): a box round both.
+        n = int(math.floor(limit)) + 1
+        r0, r1 = max(sr - n, gr - n, 1), min(sr + n, gr + n, Hp - 2) + 1
+        c0, c1 = max(sc - n, gc - n, 1), min(sc + n, gc + n, Wp - 2) + 1
+        dr = np.abs(np.arange(r0 - sr, r1 - sr, dtype=np.float32))[:, None]
+        dc = np.abs(np.arange(c0 - sc, c1 - sc, dtype=np.float32))[None, :]
+        f = np.minimum(dr, dc)
+        f *= np.float32(SQRT2 - 2.0)  # octile = dr + dc − (2 − √2) · min(dr, dc)
+        f += dr
+        f += dc
+        f += lower[r0 - 1 : r1 - 1, c0 - 1 : c1 - 1]
+        bw = c1 - c0 + 2
+        inside = np.zeros((r1 - r0 + 2, bw), dtype=bool)  # the box, a ring of False round
+        core = inside[1:-1, 1:-1]
+        np.less_equal(f, np.float32(limit * (1.0 + 1e-5) + 1e-3), out=core)
+        core &= self.free2[r0:r1, c0:c1]
+        # The moves to cut leave the searched cells next to an unsearched one.
+        whole = inside[:-2, 1:-1] & inside[2:, 1:-1]
+        for rows, cols in ((1, 0), (1, 2), (0, 0), (0, 2), (2, 0), (2, 2)):
+            whole &= inside[rows : rows + r1 - r0, cols : cols + c1 - c0]
+        rows, cols = np.divmod(np.flatnonzero(core & ~whole), c1 - c0)
+        nodes = full.node_of[(rows + r0) * Wp + cols + c0]
+        at_box = (rows + 1) * bw + cols + 1
+        flat_inside = inside.ravel()
+        cut = []
+        for k, (step, _) in enumerate(self.moves()):
+            drow = (step + 1) // Wp if step > 0 else -((-step + 1) // Wp)
+            out = ~flat_inside[at_box + drow * bw + (step - drow * Wp)]
+            edges = full.edge_at[nodes[out], k]
+            cut.append(edges[edges >= 0])
+        cut = np.concatenate(cut)
+        with self._lock:
+            scratch = self._scratch
+            if scratch is None or scratch[0] is not costs:
+                scratch = self._scratch = (costs, costs.copy())
+            data = scratch[1]
+            data[cut] = np.inf
+            try:
+                d = dijkstra(full.with_data(data), indices=int(full.node_of[fg]), limit=limit)
+            finally:
+                data[cut] = costs[cut]
+        out = np.full(self.N, np.inf)
+        out[full.nodes] = d
+        return out.reshape(Hp, Wp)
 
     def clearance_weights(self, clearance: ClearanceCost, cell_size: float) -> np.ndarray:
         """Move costs (cells) of the full graph under ``clearance`` (the last two kept)."""
@@ -1098,6 +1173,27 @@ class DistanceFieldCache:
     ``lasting_map`` (a map, the prior): fields to hinted goals on that map are kept
     there whole, so that later runs of the same world plan on them at once (same
     paths: a whole field gives what a cut one gives).
+
+    On another map whose free cells are among the lasting map's (a robot's map: the
+    prior less its marks), a path field to a hinted goal is first searched *toward the
+    start* (``_GridIndex.dijkstra_toward``), over the cells ``v`` that may lie on a way
+    of cost ``limit`` from the goal to the start: ``lower(v) + h(v) ≤ limit``, with
+    ``lower`` the lasting field (costs there are no higher: fewer free cells, no lower
+    penalties) and ``h`` the octile distance to the start less a millionth (a move
+    costs its length or more), ``limit`` ``TOWARD_SLACK`` above the lasting field's
+    cost at the start plus ``2 r``, ``r`` = (2 + penalty weight) cells. Such a field
+    is exact at every cell with ``d + h ≤ limit``: Dijkstra's distances are the least
+    float sums over paths, and every cell on the way to such a cell is such a cell
+    (``d`` grows by at least the move's length, ``h`` falls by less). The path from
+    the start reads only such cells or cells it skips either way, once
+    ``d(start) + r ≤ limit`` (checked; else the cut field): each step descends by at
+    least its length (the steepest descent beats the move towards the best
+    neighbour, whose drop is its cost), so ``d + h ≤ d(start)`` on the path; a
+    neighbour lower than the cell it is read from has ``d + h`` at most ``√2`` more,
+    a side cell of a diagonal move (free, next to the path) at most ``2 + weight``
+    more; a neighbour no lower is skipped with its exact or any higher value. So the
+    path is the one the whole field gives. Fields searched toward a start are not
+    kept (they serve that start only).
     """
 
     FIRST_REACH = 1.0
@@ -1107,6 +1203,10 @@ class DistanceFieldCache:
     """With a length hint, the first cut: this many times the hinted path length. Path
     costs (clearance cost included) on the robots' maps came to 1.03-1.41 times the
     prior map's path lengths to the entries in 30 planar runs (office_06 to office_40)."""
+    TOWARD_SLACK = 0.05
+    """A field searched toward the start goes this fraction above the lasting field's
+    cost there (a robot's marks raised the cost of 1 in 20 such plans more than this,
+    in office_25 DPE seeds 0-2)."""
     HINT_NEAR_CELLS = 12
     """A goal without a hint of its own takes that of a hinted goal this many cells away
     at most (plus the octile distance between them): a goal moved to a stand spot."""
@@ -1123,9 +1223,13 @@ class DistanceFieldCache:
         self.max_fields = max_fields
         self.length_hints = dict(length_hints or {})
         self.lasting = lasting
-        self._lasting_key = None if lasting_map is None else _map_key(_free_array(lasting_map))
+        self._lasting_map = None if lasting_map is None else _free_array(lasting_map)
+        self._lasting_key = None if lasting_map is None else _map_key(self._lasting_map)
+        self._within: dict[tuple, bool] = {}  # map key: its free cells are the lasting map's
+        self._lower: dict[Cell, tuple[np.ndarray, np.ndarray]] = {}  # goal: lasting, float32
         self.hits = 0
         self.misses = 0
+        self.searched_toward = 0  # of the misses, fields searched toward a start
         self._fields: OrderedDict[tuple, tuple[np.ndarray, float]] = OrderedDict()
         self._lock = threading.Lock()
 
@@ -1166,6 +1270,12 @@ class DistanceFieldCache:
         index = _INDEXES.get(free, map_key)
         entry = None
         if cut:
+            toward = self._toward(index, free, map_key, g, start, cell_size, clearance)
+            if toward is not None:
+                with self._lock:
+                    self.misses += 1
+                    self.searched_toward += 1
+                return toward
             limit = self._first_cut(free.shape, g, start, cell_size, clearance) + 2.0 * margin
             entry = (_field(index, g, cell_size, clearance, limit), limit)
             if not _inside(entry, start, margin):
@@ -1179,6 +1289,64 @@ class DistanceFieldCache:
             while len(self._fields) > self.max_fields:
                 self._fields.popitem(last=False)
         return entry[0]
+
+    def _toward(
+        self,
+        index: _GridIndex,
+        free: np.ndarray,
+        map_key: tuple,
+        goal: Cell,
+        start: Sequence[int],
+        cell_size: float,
+        clearance: ClearanceCost,
+    ) -> np.ndarray | None:
+        """A path field searched toward ``start`` only (``_GridIndex.dijkstra_toward``;
+        not kept), or None where there is none to be had: for a hinted goal on a map
+        other than the lasting map whose free cells are among that map's, from the
+        goal's whole field on the lasting map (kept there; its costs bound this map's
+        from below). Searched up to ``TOWARD_SLACK`` above the lasting field's cost at
+        the start, plus twice the reach of what a path reads; None if the start's cost
+        here leaves less than that reach (then the usual cut field is computed)."""
+        if self.lasting is None or map_key == self._lasting_key or goal not in self.length_hints:
+            return None
+        if not self._within_lasting(free, map_key):
+            return None
+        whole = self.lasting.get(self._lasting_map, goal, cell_size, clearance)
+        s = int(start[0]), int(start[1])
+        if not (0 <= s[0] < free.shape[0] and 0 <= s[1] < free.shape[1]):
+            return None
+        start_lower = float(whole[s]) / cell_size
+        if not math.isfinite(start_lower):
+            return None
+        reach = (2.0 + clearance.weight) * (1.0 + 1e-6)  # cells, see the class doc
+        limit = start_lower * (1.0 + self.TOWARD_SLACK) + 2.0 * reach
+        fg = (goal[0] + 1) * index.Wp + goal[1] + 1
+        sf = (s[0] + 1) * index.Wp + s[1] + 1
+        with self._lock:
+            kept = self._lower.get(goal)
+        if kept is None or kept[0] is not whole:
+            kept = (whole, (whole / cell_size).astype(np.float32))
+            with self._lock:
+                self._lower[goal] = kept
+        d2 = index.dijkstra_toward(fg, sf, clearance, cell_size, limit, kept[1])
+        if not d2[s[0] + 1, s[1] + 1] + reach <= limit:
+            return None
+        field = d2[1:-1, 1:-1] * cell_size
+        field.setflags(write=False)
+        return field
+
+    def _within_lasting(self, free: np.ndarray, map_key: tuple) -> bool:
+        """Whether every free cell of ``free`` is free on the lasting map."""
+        with self._lock:
+            known = self._within.get(map_key)
+        if known is None:
+            lasting = self._lasting_map
+            known = lasting.shape == free.shape and not np.any(free & ~lasting)
+            with self._lock:
+                self._within[map_key] = known
+                while len(self._within) > 8:
+                    self._within.pop(next(iter(self._within)))
+        return known
 
     def _first_cut(
         self, shape, goal: Cell, start: Sequence[int], cell_size: float, clearance: ClearanceCost

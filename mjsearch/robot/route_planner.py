@@ -40,7 +40,6 @@ metres of cost (clearance cost included)."""
 SHARED_FIELDS = DistanceFieldCache(max_fields=16)
 """The default cache of whole-map distance fields, shared by every planner not given
 its own."""
-_BOX3 = np.ones((3, 3), dtype=bool)
 
 
 class RoutePlanner:
@@ -116,9 +115,13 @@ class RoutePlanner:
         box = (r0 + dr, r1 + dr, c0 + dc, c1 + dc)
         deep = deep_cells(deep_map, box, cfg.simplify_margin_m, res)
         free = free[r0:r1, c0:c1]
-        own = np.zeros(free.shape, dtype=bool)
-        own[path[:, 0] - r0, path[:, 1] - c0] = True
-        allowed = free & (deep | ndimage.binary_dilation(own, _BOX3))
+        # The path's cells and their eight neighbours (a 3 × 3 dilation, set directly).
+        near_path = np.zeros((r1 - r0 + 2, c1 - c0 + 2), dtype=bool)
+        rows, cols = path[:, 0] - r0 + 1, path[:, 1] - c0 + 1
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                near_path[rows + dr, cols + dc] = True
+        allowed = free & (deep | near_path[1:-1, 1:-1])
         return simplify_path(path - [r0, c0], allowed) + [r0, c0]
 
     def _window_cells(self, grid: GridMap, s, g) -> np.ndarray | None:

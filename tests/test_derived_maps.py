@@ -440,7 +440,7 @@ def test_a_detour_past_the_slack_falls_back_to_the_cut_field() -> None:
 def test_the_search_toward_a_start_is_exact_within_its_reach() -> None:
     """``dijkstra_toward``: the whole field's numbers wherever ``d + h`` is within the
     limit, no lower elsewhere, ``inf`` off the cells searched; the map's costs are left
-    as they were (the cut moves are restored in the copy each search reuses)."""
+    as they were (the moves are cut in a copy)."""
     rng = np.random.default_rng(5)
     free, cells = prepared_office(5)
     index = wf._INDEXES.get(free)

@@ -634,7 +634,6 @@ class _GridIndex(_PaddedGrid):
         self._took_over = False  # the base's move graph was taken over
         self._closed = np.zeros(0, dtype=np.int64)
         self.pinned = False  # a session's prepared map: never hands its arrays over
-        self._scratch: tuple[np.ndarray, np.ndarray] | None = None  # costs, and a copy
 
     def adopt(self, candidates: Sequence[_GridIndex]) -> None:
         """Take as base the candidate with a built move graph whose free cells hold
@@ -776,7 +775,7 @@ class _GridIndex(_PaddedGrid):
                     self._full = base_full.derive(self, self._closed, take_over=take)
                     if take:  # the base's graph and weights are this index's now
                         with base._lock:
-                            base._full, base._weights, base._scratch = None, {}, None
+                            base._full, base._weights = None, {}
                         self._took_over = True
                 else:
                     self._full = MoveGraph(self)
@@ -819,8 +818,8 @@ class _GridIndex(_PaddedGrid):
         ``fg``, where ``d + h`` is no larger. The distances are exact there; elsewhere
         among the cells searched they are no lower than exact; off them ``inf``.
 
-        Dijkstra runs on the whole graph with the moves out of the searched cells cut:
-        ``inf`` in a copy of the costs, kept for the next search, restored after."""
+        Dijkstra runs on the whole graph with the moves out of the searched cells cut
+        (``inf`` in a copy of the costs)."""
         full = self._full_graph()
         costs = self.clearance_weights(clearance, cell_size)
         Hp, Wp = self.Hp, self.Wp
@@ -856,17 +855,9 @@ class _GridIndex(_PaddedGrid):
             out = ~flat_inside[at_box + drow * bw + (step - drow * Wp)]
             edges = full.edge_at[nodes[out], k]
             cut.append(edges[edges >= 0])
-        cut = np.concatenate(cut)
-        with self._lock:
-            scratch = self._scratch
-            if scratch is None or scratch[0] is not costs:
-                scratch = self._scratch = (costs, costs.copy())
-            data = scratch[1]
-            data[cut] = np.inf
-            try:
-                d = dijkstra(full.with_data(data), indices=int(full.node_of[fg]), limit=limit)
-            finally:
-                data[cut] = costs[cut]
+        data = costs.copy()
+        data[np.concatenate(cut)] = np.inf
+        d = dijkstra(full.with_data(data), indices=int(full.node_of[fg]), limit=limit)
         out = np.full(self.N, np.inf)
         out[full.nodes] = d
         return out.reshape(Hp, Wp)
@@ -1207,6 +1198,8 @@ class DistanceFieldCache:
     """A field searched toward the start goes this fraction above the lasting field's
     cost there (a robot's marks raised the cost of 1 in 20 such plans more than this,
     in office_25 DPE seeds 0-2)."""
+    LOWER_KEPT = 8
+    """Lasting fields kept as float32 for searches toward a start (the latest goals)."""
     HINT_NEAR_CELLS = 12
     """A goal without a hint of its own takes that of a hinted goal this many cells away
     at most (plus the octile distance between them): a goal moved to a stand spot."""
@@ -1226,7 +1219,8 @@ class DistanceFieldCache:
         self._lasting_map = None if lasting_map is None else _free_array(lasting_map)
         self._lasting_key = None if lasting_map is None else _map_key(self._lasting_map)
         self._within: dict[tuple, bool] = {}  # map key: its free cells are the lasting map's
-        self._lower: dict[Cell, tuple[np.ndarray, np.ndarray]] = {}  # goal: lasting, float32
+        # Per hinted goal (the last LOWER_KEPT): its lasting field, in cells as float32.
+        self._lower: dict[Cell, tuple[np.ndarray, np.ndarray]] = {}
         self.hits = 0
         self.misses = 0
         self.searched_toward = 0  # of the misses, fields searched toward a start
@@ -1309,12 +1303,12 @@ class DistanceFieldCache:
         here leaves less than that reach (then the usual cut field is computed)."""
         if self.lasting is None or map_key == self._lasting_key or goal not in self.length_hints:
             return None
-        if not self._within_lasting(free, map_key):
-            return None
-        whole = self.lasting.get(self._lasting_map, goal, cell_size, clearance)
         s = int(start[0]), int(start[1])
         if not (0 <= s[0] < free.shape[0] and 0 <= s[1] < free.shape[1]):
             return None
+        if not self._within_lasting(free, map_key):
+            return None
+        whole = self.lasting.get(self._lasting_map, goal, cell_size, clearance)
         start_lower = float(whole[s]) / cell_size
         if not math.isfinite(start_lower):
             return None
@@ -1328,6 +1322,8 @@ class DistanceFieldCache:
             kept = (whole, (whole / cell_size).astype(np.float32))
             with self._lock:
                 self._lower[goal] = kept
+                while len(self._lower) > self.LOWER_KEPT:
+                    self._lower.pop(next(iter(self._lower)))
         d2 = index.dijkstra_toward(fg, sf, clearance, cell_size, limit, kept[1])
         if not d2[s[0] + 1, s[1] + 1] + reach <= limit:
             return None

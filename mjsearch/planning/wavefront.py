@@ -237,6 +237,10 @@ class _PaddedGrid:
         moves = list(zip(self.strides, self.lengths, strict=True))
         return moves + [(-step, ln) for step, ln in moves]
 
+    def flat(self, cell: Sequence[int]) -> int:
+        """The flat padded index of the grid cell ``(row, col)``."""
+        return (int(cell[0]) + 1) * self.Wp + int(cell[1]) + 1
+
 
 class _SubgoalGraph:
     """The subgoals of one grid, the graph of octile edges between them and their
@@ -698,7 +702,7 @@ class _GridIndex(_PaddedGrid):
 
     def field(self, goal: Cell) -> np.ndarray:
         """Exact distance field (cells, padded ``(Hp, Wp)``) to ``goal``."""
-        fg = (goal[0] + 1) * self.Wp + goal[1] + 1
+        fg = self.flat(goal)
         if not self._ready:
             self.prepare(_INDEXES.prepared_base(self))
         if not self.use_subgoals:
@@ -727,7 +731,7 @@ class _GridIndex(_PaddedGrid):
         """
         cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
         rows, cols = cells[:, 0] + 1, cells[:, 1] + 1
-        fg = (start[0] + 1) * self.Wp + start[1] + 1
+        fg = self.flat(start)
         if not self._ready:
             self.prepare(_INDEXES.prepared_base(self))
         if not self.use_subgoals:
@@ -843,15 +847,15 @@ class _GridIndex(_PaddedGrid):
         core &= self.free2[r0:r1, c0:c1]
         # The moves to cut leave the searched cells next to an unsearched one.
         whole = inside[:-2, 1:-1] & inside[2:, 1:-1]
-        for rows, cols in ((1, 0), (1, 2), (0, 0), (0, 2), (2, 0), (2, 2)):
-            whole &= inside[rows : rows + r1 - r0, cols : cols + c1 - c0]
+        for top, left in ((1, 0), (1, 2), (0, 0), (0, 2), (2, 0), (2, 2)):
+            whole &= inside[top : top + r1 - r0, left : left + c1 - c0]
         rows, cols = np.divmod(np.flatnonzero(core & ~whole), c1 - c0)
         nodes = full.node_of[(rows + r0) * Wp + cols + c0]
         at_box = (rows + 1) * bw + cols + 1
         flat_inside = inside.ravel()
         cut = []
         for k, (step, _) in enumerate(self.moves()):
-            drow = (step + 1) // Wp if step > 0 else -((-step + 1) // Wp)
+            drow = round(step / Wp)  # the move's rows and columns: |column| ≤ 1
             out = ~flat_inside[at_box + drow * bw + (step - drow * Wp)]
             edges = full.edge_at[nodes[out], k]
             cut.append(edges[edges >= 0])
@@ -1123,7 +1127,7 @@ def _field(
     clearance: ClearanceCost | None,
     limit: float | None = None,
 ) -> np.ndarray:
-    fg = (goal[0] + 1) * index.Wp + goal[1] + 1
+    fg = index.flat(goal)
     cells = math.inf if limit is None else limit / cell_size
     if clearance is None:
         d2 = index.field(goal)
@@ -1314,8 +1318,6 @@ class DistanceFieldCache:
             return None
         reach = (2.0 + clearance.weight) * (1.0 + 1e-6)  # cells, see the class doc
         limit = start_lower * (1.0 + self.TOWARD_SLACK) + 2.0 * reach
-        fg = (goal[0] + 1) * index.Wp + goal[1] + 1
-        sf = (s[0] + 1) * index.Wp + s[1] + 1
         with self._lock:
             kept = self._lower.get(goal)
         if kept is None or kept[0] is not whole:
@@ -1324,8 +1326,9 @@ class DistanceFieldCache:
                 self._lower[goal] = kept
                 while len(self._lower) > self.LOWER_KEPT:
                     self._lower.pop(next(iter(self._lower)))
-        d2 = index.dijkstra_toward(fg, sf, clearance, cell_size, limit, kept[1])
-        if not d2[s[0] + 1, s[1] + 1] + reach <= limit:
+        sf = index.flat(s)
+        d2 = index.dijkstra_toward(index.flat(goal), sf, clearance, cell_size, limit, kept[1])
+        if not d2.flat[sf] + reach <= limit:
             return None
         field = d2[1:-1, 1:-1] * cell_size
         field.setflags(write=False)
